@@ -3,7 +3,7 @@ project(wingrock VERSION 0.1.0 LANGUAGES C CXX)
 
 # wingrock: CFD -> reduced-order models -> bifurcation analysis of wing rock.
 # Modules are library targets with one-way dependencies (docs/architecture.md):
-#   rom -> dynamics -> (identification) ; datasets stands alone ; apps wires them together.
+#   rom -> dynamics -> identification <- datasets ; apps wires them together.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -3,7 +3,7 @@ list(FILTER app_sources EXCLUDE REGEX ".*/main\\.cpp$")
 # The command implementations are a library so tests can call them in-process.
 add_library(wingrock_cli STATIC ${app_sources})
 target_include_directories(wingrock_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wingrock_cli PUBLIC wingrock::rom wingrock::dynamics wingrock::datasets
+target_link_libraries(wingrock_cli PUBLIC wingrock::rom wingrock::dynamics wingrock::datasets wingrock::identification
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(wingrock_cli PUBLIC
   WINGROCK_VERSION="${PROJECT_VERSION}"

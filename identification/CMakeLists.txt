@@ -1,1 +1,5 @@
-# Identification (Fourier derivatives, static curves, Ceres/NLopt fits): issue 3. Not built yet.
+# Identification: Fourier derivatives, static curves, rotary slopes, Ceres/NLopt fits of rom/ model
+# families with covariance. Depends on rom, dynamics, datasets; Ceres and NLopt stay private.
+wingrock_module(identification
+  DEPENDS wingrock::rom wingrock::dynamics wingrock::datasets Eigen3::Eigen
+  PRIVATE_DEPENDS Ceres::ceres NLopt::nlopt)

@@ -8,6 +8,9 @@
 #include "wingrock/basins_command.hpp"
 #include "wingrock/bifurcate_command.hpp"
 #include "wingrock/command_context.hpp"
+#include "wingrock/derivatives_command.hpp"
+#include "wingrock/identify_command.hpp"
+#include "wingrock/import_command.hpp"
 #include "wingrock/model_setup.hpp"
 #include "wingrock/simulate_command.hpp"
 
@@ -25,7 +28,7 @@ std::string one_line(std::string text) {
 }  // namespace
 
 int run_wingrock(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CLI::App app("wingrock: wing-rock prediction from reduced-order roll models (simulate, bifurcate, basins)",
+  CLI::App app("wingrock: wing-rock prediction: campaign data -> identified roll models -> simulation and bifurcation analysis",
                "wingrock");
   app.set_version_flag("--version", std::string("wingrock ") + WINGROCK_VERSION);
   bool quiet = false;
@@ -36,9 +39,15 @@ int run_wingrock(const std::vector<std::string>& args, std::ostream& out, std::o
   SimulateSettings simulate;
   BifurcateSettings bifurcate;
   BasinsSettings basins;
+  ImportSettings import_settings;
+  DerivativesSettings derivatives;
+  IdentifySettings identify;
   CLI::App* simulate_cmd = add_simulate_command(app, simulate);
   CLI::App* bifurcate_cmd = add_bifurcate_command(app, bifurcate);
   CLI::App* basins_cmd = add_basins_command(app, basins);
+  CLI::App* import_cmd = add_import_command(app, import_settings);
+  CLI::App* derivatives_cmd = add_derivatives_command(app, derivatives);
+  CLI::App* identify_cmd = add_identify_command(app, identify);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them in reverse order
@@ -66,6 +75,9 @@ int run_wingrock(const std::vector<std::string>& args, std::ostream& out, std::o
     if (simulate_cmd->parsed()) return run_simulate(simulate, context);
     if (bifurcate_cmd->parsed()) return run_bifurcate(bifurcate, context);
     if (basins_cmd->parsed()) return run_basins(basins, context);
+    if (import_cmd->parsed()) return run_import(import_settings, context);
+    if (derivatives_cmd->parsed()) return run_derivatives(derivatives, context);
+    if (identify_cmd->parsed()) return run_identify(identify, context);
   } catch (const UsageError& e) {
     err << "wingrock: error: " << one_line(e.what()) << "\n";
     return kExitBadInput;
@@ -73,7 +85,7 @@ int run_wingrock(const std::vector<std::string>& args, std::ostream& out, std::o
     err << "wingrock: error: computation failed, nothing written: " << one_line(e.what()) << "\n";
     return kExitFailure;
   }
-  err << "wingrock: error: no command given (simulate, bifurcate or basins; see wingrock --help)\n";
+  err << "wingrock: error: no command given (simulate, bifurcate, basins, import, derivatives or identify; see wingrock --help)\n";
   return kExitBadInput;
 }
 
