@@ -29,6 +29,8 @@ inline constexpr std::string_view kCampaignSchemaName = "wingrock-campaign";
 enum class RecordKind { static_points, forced, rotary, free };
 std::string_view to_string(RecordKind kind);                       // "static", "forced", "rotary", "free"
 std::optional<RecordKind> parse_record_kind(std::string_view text);  // inverse; nullopt if unknown
+// The columns a record of `kind` must have (see the table above), in that order.
+std::vector<std::string_view> required_record_columns(RecordKind kind);
 
 inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 
@@ -88,6 +90,9 @@ struct Record {
 
 struct Campaign {
   std::string description;
+  std::string created_by;     // the program that wrote it, e.g. "wingrock 0.1.0 import"
+  std::string source;         // campaign-wide provenance: "experiment", "synthetic", ... (may be empty)
+  std::string citation;       // campaign-wide citation (may be empty)
   std::vector<Record> records;
   std::string manifest_toml;  // the resolved manifest it was imported from (empty if built otherwise)
 
