@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -48,6 +49,7 @@ struct FileData {
   CoefData cl0, cl_phi, cl_p, tau1, tau2;
   std::vector<double> phi_deg;
   std::vector<std::vector<double>> static_cl;
+  std::optional<toml::table> fit;  // [fit]: carried through to resolved_toml, never interpreted
 };
 
 int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
@@ -198,6 +200,10 @@ class Reader {
     if (d.kind != "polynomial" && d.kind != "derivative" && d.kind != "lag")
       fail(line_of(*kind), "kind", "unknown kind '" + d.kind + "' (expected one of: polynomial, derivative, lag)");
     check_keys(root, "", "", d.kind);
+    if (const toml::node* fn = root.get("fit")) {
+      if (!fn->is_table()) fail(line_of(*fn), "fit", "wrong type: expected a table [fit], got " + type_name(*fn));
+      d.fit = *fn->as_table();
+    }
 
     const toml::table& rig = section_table(root, "rig");
     check_keys(rig, "rig", "rig", d.kind);
@@ -397,6 +403,11 @@ std::string resolved_toml(const FileData& d, const std::string& source) {
       << "\ntau2 = " << format_coef(d.tau2) << "\n\n[static]\nphi_deg = " << format_list(d.phi_deg) << "\ncl = [\n";
     for (const auto& row : d.static_cl) o << "  " << format_list(row) << ",\n";
     o << "]\n";
+  }
+  if (d.fit) {
+    toml::table wrapper;
+    wrapper.insert("fit", *d.fit);
+    o << "\n" << toml::toml_formatter(wrapper) << "\n";
   }
   return o.str();
 }

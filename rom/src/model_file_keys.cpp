@@ -16,6 +16,10 @@ constexpr std::array kKeys = {
     KeySpec{"", "coefficients", KeyType::table, "", "yes", "", "derivative, lag", "",
             "The coefficients of the derivative and lag models."},
     KeySpec{"", "static", KeyType::table, "", "yes", "", "lag", "", "The static rolling moment Cl_st(alpha, phi)."},
+    KeySpec{"", "fit", KeyType::table, "", "no", "", "all", "any TOML content; not interpreted",
+            "Report of the fit that produced the model (written by `wingrock identify`: records used, estimates "
+            "with standard errors, correlations, residual statistics). The reader accepts it without "
+            "interpreting it and keeps it in the resolved model stored with every output."},
 
     KeySpec{"rig", "inertia", KeyType::number, "", "yes", "kg m^2", "all", "> 0", "Roll moment of inertia Ixx."},
     KeySpec{"rig", "span", KeyType::number, "", "yes", "m", "all", "> 0",
