@@ -100,6 +100,15 @@ struct LagFitOptions {
   std::string validate() const;
 };
 
+// Initial Cl_v of one dynamic record of a group: the fitted free state, or the steady start.
+// Hold-out records with a free initial state get the least-squares one for the fitted parameters
+// (Cl is affine in Cl_v(t0), so it is exact and cheap); it is a nuisance, not a model parameter.
+struct LagInitialStateEstimate {
+  std::string record;
+  double cl_v0 = 0.0;
+  bool free = false;
+};
+
 // What the fit found at one sting angle (the parameters of AlphaFit, as numbers to build a model from).
 struct LagAlphaEstimate {
   double alpha = 0.0;  // rad
@@ -110,6 +119,7 @@ struct LagAlphaEstimate {
   std::vector<double> cl_static_std;  // standard errors of cl_static (NaN without fit_static)
   std::vector<std::string> records;          // fitted records of the group
   std::vector<std::string> holdout_records;  // simulated, not fitted
+  std::vector<LagInitialStateEstimate> initial_states;  // every dynamic record (fit and hold-out)
   double global_ssr = 0.0;      // summed squares after the global search (before the polish)
   int global_evaluations = 0;   // objective evaluations of the global search
   int polish_iterations = 0;    // Ceres iterations
@@ -124,7 +134,7 @@ struct LagFitResult {
   rom::RigParameters rig;                  // the rig passed in (for writing the model file)
   std::vector<std::string> records_used;     // every fitted record
   std::vector<std::string> holdout_records;  // every hold-out record
-  std::vector<std::string> ignored_records;  // records of kinds the lag fit does not use (rotary)
+  std::vector<std::string> ignored_records;  // rotary records, and records outside options.alphas
   LagFitOptions options;                   // as used (with the derived phi grid filled in)
 };
 
