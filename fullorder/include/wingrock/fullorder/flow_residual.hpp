@@ -1,0 +1,81 @@
+#pragma once
+// FlowResidual: the finite-volume residual of the (for now inviscid) flow equations on one mesh,
+//   R_c(U) = sum over the faces of c of  F(W_L, W_R, n_f, vn_f) |S_f|     (out of c),  dU_c/dt = -R_c / V_c,
+// with second-order MUSCL reconstruction of primitive variables (least-squares gradients, Venkatakrishnan
+// limiter) or first order, a convective flux chosen by name, and boundary conditions per patch.
+// Face normal speeds vn_f (moving meshes, issue 5) default to zero.
+//
+// Parallel: face fluxes in an OpenMP face loop into a face array, then a race-free gather per cell.
+// Holds a reference to the mesh, which must outlive it.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wingrock/fullorder/boundary_conditions.hpp"
+#include "wingrock/fullorder/convective_flux.hpp"
+#include "wingrock/fullorder/gas.hpp"
+#include "wingrock/fullorder/gradients.hpp"
+#include "wingrock/fullorder/mesh.hpp"
+
+namespace wingrock::fullorder {
+
+struct PatchBoundary {
+  std::string patch;
+  BoundaryKind kind = BoundaryKind::farfield;
+  Vec3 wall_velocity{0.0, 0.0, 0.0};  // m/s, for walls
+};
+
+struct SpatialOptions {
+  std::string flux = "roe";  // convective_flux_names()
+  ConvectiveFluxOptions flux_options;
+  int order = 2;             // 1 or 2
+  bool limiter = true;       // Venkatakrishnan (second order only)
+  double limiter_k = 5.0;
+  std::string validate() const;
+};
+
+class FlowResidual {
+ public:
+  // Every patch of the mesh needs exactly one entry in `boundaries`; throws std::invalid_argument naming
+  // a patch without a condition or a condition for an unknown patch.
+  FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& free_stream, std::vector<PatchBoundary> boundaries,
+               const SpatialOptions& options);
+
+  // conservative: one state per cell; residual: one vector per cell (overwritten).
+  // Throws std::domain_error naming the cell if a state has non-positive density or pressure.
+  void evaluate(std::span<const FlowVector> conservative, std::span<FlowVector> residual);
+
+  // Convective spectral radius per cell, sum over faces of (|q_f| + c_f) |S_f| (for local time steps),
+  // from the primitive states of the last evaluate().
+  void spectral_radii(std::span<double> out) const;
+
+  void set_face_normal_speeds(std::vector<double> vn);  // one per face, m/s along the face normal
+
+  const Mesh& mesh() const { return mesh_; }
+  const Gas& gas() const { return gas_; }
+  const FlowVector& free_stream() const { return free_stream_; }
+  std::span<const FlowVector> primitive() const { return w_; }
+  std::span<const FlowVector> boundary_face_states() const { return boundary_face_; }
+  const std::vector<PatchBoundary>& boundary_of_patch() const { return boundary_of_patch_; }  // by patch index
+
+ private:
+  const Mesh& mesh_;
+  Gas gas_;
+  FlowVector free_stream_;
+  SpatialOptions options_;
+  std::vector<PatchBoundary> boundary_of_patch_;  // by patch index
+  std::vector<int> patch_of_face_;                // per boundary face
+  std::unique_ptr<ConvectiveFlux> flux_;
+  LeastSquaresGradients gradients_;
+  VenkatakrishnanLimiter limiter_;
+  std::vector<Vec3> unit_normal_;
+  std::vector<double> face_area_;
+  std::vector<double> vn_;
+  std::vector<Index> cell_face_offsets_, cell_faces_;  // CSR: faces of each cell
+  // work arrays
+  std::vector<FlowVector> w_, boundary_face_, face_flux_, psi_;
+  std::vector<FlowGradient> grad_;
+};
+
+}  // namespace wingrock::fullorder

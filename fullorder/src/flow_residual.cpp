@@ -1,0 +1,196 @@
+#include "wingrock/fullorder/flow_residual.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace wingrock::fullorder {
+
+std::string SpatialOptions::validate() const {
+  if (order != 1 && order != 2) return "order must be 1 or 2";
+  if (!(limiter_k >= 0.0)) return "limiter_k must be >= 0";
+  bool known = false;
+  for (const std::string& name : convective_flux_names()) known = known || name == flux;
+  if (!known) return "unknown flux '" + flux + "'";
+  return flux_options.validate();
+}
+
+FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& free_stream,
+                           std::vector<PatchBoundary> boundaries, const SpatialOptions& options)
+    : mesh_(mesh), gas_(gas), free_stream_(free_stream), options_(options), gradients_(mesh) {
+  if (const std::string problem = options.validate(); !problem.empty())
+    throw std::invalid_argument("spatial options: " + problem);
+  flux_ = make_convective_flux(options.flux, options.flux_options, gas.gamma);
+  const auto& patches = mesh.patches();
+  boundary_of_patch_.resize(patches.size());
+  std::vector<bool> assigned(patches.size(), false);
+  for (const PatchBoundary& b : boundaries) {
+    std::size_t p = 0;
+    try {
+      p = mesh.patch_index(b.patch);
+    } catch (const MeshError& e) {
+      throw std::invalid_argument(std::string("boundary condition for ") + e.what());
+    }
+    if (assigned[p]) throw std::invalid_argument("patch '" + b.patch + "' has two boundary conditions");
+    assigned[p] = true;
+    boundary_of_patch_[p] = b;
+  }
+  for (std::size_t p = 0; p < patches.size(); ++p)
+    if (!assigned[p]) throw std::invalid_argument("patch '" + patches[p].name + "' has no boundary condition");
+
+  const Index nf = mesh.num_faces(), ni = mesh.num_interior_faces(), nc = mesh.num_cells();
+  patch_of_face_.resize(static_cast<std::size_t>(nf - ni));
+  for (std::size_t p = 0; p < patches.size(); ++p)
+    for (Index f = patches[p].first_face; f < patches[p].first_face + patches[p].num_faces; ++f)
+      patch_of_face_[static_cast<std::size_t>(f - ni)] = static_cast<int>(p);
+  unit_normal_.resize(static_cast<std::size_t>(nf));
+  face_area_.resize(static_cast<std::size_t>(nf));
+  for (Index f = 0; f < nf; ++f) {
+    const Vec3& s = mesh.face_area_vectors()[static_cast<std::size_t>(f)];
+    const double a = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    face_area_[static_cast<std::size_t>(f)] = a;
+    unit_normal_[static_cast<std::size_t>(f)] = {s[0] / a, s[1] / a, s[2] / a};
+  }
+  vn_.assign(static_cast<std::size_t>(nf), 0.0);
+  cell_face_offsets_.assign(static_cast<std::size_t>(nc) + 1, 0);
+  for (Index f = 0; f < nf; ++f) {
+    ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_owner(f)) + 1];
+    if (f < ni) ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_neighbour(f)) + 1];
+  }
+  for (std::size_t c = 0; c < static_cast<std::size_t>(nc); ++c) cell_face_offsets_[c + 1] += cell_face_offsets_[c];
+  cell_faces_.resize(static_cast<std::size_t>(cell_face_offsets_.back()));
+  std::vector<Index> fill(cell_face_offsets_.begin(), cell_face_offsets_.end() - 1);
+  for (Index f = 0; f < nf; ++f) {
+    cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_owner(f))]++)] = f;
+    if (f < ni) cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_neighbour(f))]++)] = f;
+  }
+  limiter_.k = options.limiter_k;
+  limiter_.length = 1.0;
+  const double speed = std::sqrt(free_stream[1] * free_stream[1] + free_stream[2] * free_stream[2] +
+                                 free_stream[3] * free_stream[3]);
+  const double c_inf = sound_speed(free_stream, gas.gamma);
+  const double vref = std::max(speed, 0.1 * c_inf);
+  limiter_.scale = {free_stream[0], vref, vref, vref, free_stream[4]};
+  w_.resize(static_cast<std::size_t>(nc));
+  psi_.assign(static_cast<std::size_t>(nc), FlowVector{1, 1, 1, 1, 1});
+  grad_.resize(static_cast<std::size_t>(nc));
+  boundary_face_.resize(static_cast<std::size_t>(nf - ni));
+  face_flux_.resize(static_cast<std::size_t>(nf));
+}
+
+void FlowResidual::set_face_normal_speeds(std::vector<double> vn) {
+  if (vn.size() != vn_.size()) throw std::invalid_argument("set_face_normal_speeds: one value per face expected");
+  vn_ = std::move(vn);
+}
+
+namespace {
+
+BoundaryState boundary_state(const PatchBoundary& b, const FlowVector& wi, const FlowVector& w_inf, const Vec3& n,
+                             double vn, double gamma) {
+  switch (b.kind) {
+    case BoundaryKind::farfield: return farfield_state(wi, w_inf, n, vn, gamma);
+    case BoundaryKind::slip_wall: return slip_wall_state(wi, n, b.wall_velocity);
+    case BoundaryKind::symmetry: return slip_wall_state(wi, n, Vec3{0.0, 0.0, 0.0});
+    case BoundaryKind::no_slip_wall: return no_slip_wall_state(wi, b.wall_velocity);
+  }
+  return {wi, wi};
+}
+
+bool physical(const FlowVector& w) { return w[0] > 0.0 && w[4] > 0.0 && std::isfinite(w[0]) && std::isfinite(w[4]); }
+
+}  // namespace
+
+void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<FlowVector> residual) {
+  const Index nc = mesh_.num_cells(), nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
+  const double gamma = gas_.gamma;
+  for (Index c = 0; c < nc; ++c) {
+    w_[static_cast<std::size_t>(c)] = primitive_from_conservative(conservative[static_cast<std::size_t>(c)], gamma);
+    if (!physical(w_[static_cast<std::size_t>(c)])) {
+      const Vec3& x = mesh_.cell_centroids()[static_cast<std::size_t>(c)];
+      throw std::domain_error("non-physical state in cell " + std::to_string(c) + " at (" + std::to_string(x[0]) +
+                              ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) + "): density " +
+                              std::to_string(w_[static_cast<std::size_t>(c)][0]) + ", pressure " +
+                              std::to_string(w_[static_cast<std::size_t>(c)][4]));
+    }
+  }
+  for (Index f = ni; f < nf; ++f) {
+    const auto b = static_cast<std::size_t>(f - ni);
+    boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])],
+                                       w_[static_cast<std::size_t>(mesh_.face_owner(f))], free_stream_,
+                                       unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma)
+                            .face;
+  }
+  const bool second = options_.order == 2;
+  if (second) {
+    gradients_.compute(mesh_, w_, boundary_face_, grad_);
+    if (options_.limiter) limiter_.compute(mesh_, w_, boundary_face_, grad_, psi_);
+  }
+  const auto centres = mesh_.cell_centroids();
+  const auto face_centres = mesh_.face_centroids();
+  auto reconstruct = [&](Index cell, Index face) {
+    const auto c = static_cast<std::size_t>(cell);
+    if (!second) return w_[c];
+    const Vec3& xf = face_centres[static_cast<std::size_t>(face)];
+    const Vec3 dx{xf[0] - centres[c][0], xf[1] - centres[c][1], xf[2] - centres[c][2]};
+    FlowVector w = w_[c];
+    for (int k = 0; k < kFlowVariables; ++k)
+      w[k] += psi_[c][k] * (grad_[c][k][0] * dx[0] + grad_[c][k][1] * dx[1] + grad_[c][k][2] * dx[2]);
+    return physical(w) ? w : w_[c];  // positivity: first order at this face
+  };
+
+#pragma omp parallel for schedule(static)
+  for (Index f = 0; f < nf; ++f) {
+    const auto fi = static_cast<std::size_t>(f);
+    const Vec3& n = unit_normal_[fi];
+    const FlowVector wl = reconstruct(mesh_.face_owner(f), f);
+    FlowVector wr;
+    if (f < ni) {
+      wr = reconstruct(mesh_.face_neighbour(f), f);
+    } else {
+      const auto b = static_cast<std::size_t>(f - ni);
+      wr = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, free_stream_, n, vn_[fi],
+                          gamma)
+               .ghost;
+    }
+    FlowVector flux = flux_->flux(wl, wr, n, vn_[fi]);
+    for (double& v : flux) v *= face_area_[fi];
+    face_flux_[fi] = flux;
+  }
+
+#pragma omp parallel for schedule(static)
+  for (Index c = 0; c < nc; ++c) {
+    FlowVector r{0, 0, 0, 0, 0};
+    for (Index k = cell_face_offsets_[static_cast<std::size_t>(c)]; k < cell_face_offsets_[static_cast<std::size_t>(c) + 1];
+         ++k) {
+      const Index f = cell_faces_[static_cast<std::size_t>(k)];
+      const double sign = mesh_.face_owner(f) == c ? 1.0 : -1.0;
+      for (int v = 0; v < kFlowVariables; ++v) r[v] += sign * face_flux_[static_cast<std::size_t>(f)][v];
+    }
+    residual[static_cast<std::size_t>(c)] = r;
+  }
+}
+
+void FlowResidual::spectral_radii(std::span<double> out) const {
+  const Index nc = mesh_.num_cells(), nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
+  for (Index c = 0; c < nc; ++c) out[static_cast<std::size_t>(c)] = 0.0;
+  for (Index f = 0; f < nf; ++f) {
+    const auto fi = static_cast<std::size_t>(f);
+    const Vec3& n = unit_normal_[fi];
+    auto radius = [&](const FlowVector& w) {
+      return std::abs(w[1] * n[0] + w[2] * n[1] + w[3] * n[2] - vn_[fi]) + sound_speed(w, gas_.gamma);
+    };
+    const Index o = mesh_.face_owner(f);
+    if (f < ni) {
+      const Index nb = mesh_.face_neighbour(f);
+      FlowVector avg;
+      for (int k = 0; k < kFlowVariables; ++k)
+        avg[k] = 0.5 * (w_[static_cast<std::size_t>(o)][k] + w_[static_cast<std::size_t>(nb)][k]);
+      const double r = radius(avg) * face_area_[fi];
+      out[static_cast<std::size_t>(o)] += r;
+      out[static_cast<std::size_t>(nb)] += r;
+    } else {
+      out[static_cast<std::size_t>(o)] += radius(w_[static_cast<std::size_t>(o)]) * face_area_[fi];
+    }
+  }
+}
+
+}  // namespace wingrock::fullorder
