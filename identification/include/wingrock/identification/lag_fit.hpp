@@ -50,8 +50,10 @@ enum class LagInitialState { automatic, steady, free };
 
 struct LagFitOptions {
   // Free parameters: tau1, tau2 and Clp always; with fit_static also every node value of the static
-  // rows (fitted jointly to the static and the dynamic records).
-  bool fit_static = false;
+  // rows (fitted jointly to the static and the dynamic records). Default on: with the row held at its
+  // static-data fit, noise in the static points biases the split between tau1 and tau2 while the
+  // (conditional) standard errors stay small — a confident wrong answer (docs/verification/lag-fit.md).
+  bool fit_static = true;
 
   // Search box (also the bounds of the polish). SI: s, s, per p_hat.
   double tau1_min = 1e-4;   // s, > 0 (the lag model needs tau1 > 0)
