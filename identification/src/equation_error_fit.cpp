@@ -10,6 +10,7 @@
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
+#include <Eigen/SVD>
 
 #include "wingrock/identification/record_signals.hpp"
 #include "wingrock/rom/derivative_model.hpp"
@@ -72,8 +73,14 @@ ceres::LossFunction* make_loss(const std::string& name, double scale) {
   return nullptr;  // unreachable after validate()
 }
 
-RecordResidual residual_of(const RecordSamples& s, const std::vector<double>& model_cl, bool holdout) {
-  RecordResidual r;
+// A record's residual statistics, with the Cl range its NRMSE divides by (kept for pooling, which
+// cannot recover the range from rms / nrmse when the residual is exactly zero).
+struct Residual : RecordResidual {
+  double range = 0.0;
+};
+
+Residual residual_of(const RecordSamples& s, const std::vector<double>& model_cl, bool holdout) {
+  Residual r;
   r.record = s.record->name;
   r.samples = s.cl.size();
   r.holdout = holdout;
@@ -81,20 +88,20 @@ RecordResidual residual_of(const RecordSamples& s, const std::vector<double>& mo
   for (std::size_t i = 0; i < s.cl.size(); ++i) squares += (model_cl[i] - s.cl[i]) * (model_cl[i] - s.cl[i]);
   r.rms = r.samples ? std::sqrt(squares / static_cast<double>(r.samples)) : kNaN;
   const auto [lo, hi] = std::minmax_element(s.cl.begin(), s.cl.end());
-  const double range = s.cl.empty() ? 0.0 : *hi - *lo;
-  r.nrmse = range > 0.0 ? r.rms / range : kNaN;
+  r.range = s.cl.empty() ? 0.0 : *hi - *lo;
+  r.nrmse = r.range > 0.0 ? r.rms / r.range : kNaN;
   return r;
 }
 
 // FitReport's pooling (fit_report.hpp): sqrt(sum n rms^2 / sum n) over the sample-weighted mean range.
-double pooled_nrmse(const std::vector<RecordResidual>& records, bool holdout) {
+double pooled_nrmse(const std::vector<Residual>& records, bool holdout) {
   double squares = 0.0, samples = 0.0, ranges = 0.0;
-  for (const RecordResidual& r : records) {
+  for (const Residual& r : records) {
     if (r.holdout != holdout) continue;
     const double n = static_cast<double>(r.samples);
     squares += r.rms * r.rms * n;
     samples += n;
-    if (r.nrmse > 0.0) ranges += (r.rms / r.nrmse) * n;
+    ranges += r.range * n;
   }
   if (samples == 0.0 || ranges == 0.0) return kNaN;
   return std::sqrt(squares / samples) / (ranges / samples);
@@ -211,8 +218,19 @@ GroupFit fit_group(const EquationErrorOptions& o, const std::vector<std::string>
 
   g.estimate.std.assign(k, kNaN);
   Eigen::MatrixXd correlation;
-  if (n > k && std::isfinite(ic.sigma2)) {
+  // Rank check first: Ceres' own check (reciprocal condition number of J^T J below 1e-14) fails the
+  // same way but logs to stderr. J = the scaled regressors (a robust loss reweights rows, same rank).
+  double reciprocal_condition = 0.0;
+  if (n >= k && k > 0) {
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> X(
+        x.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k));
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(X).singularValues();
+    if (sv[0] > 0.0) reciprocal_condition = std::pow(sv[sv.size() - 1] / sv[0], 2);
+  }
+  constexpr double kMinReciprocalCondition = 1e-14;  // Ceres' default for DENSE_SVD
+  if (n > k && std::isfinite(ic.sigma2) && reciprocal_condition >= 10 * kMinReciprocalCondition) {
     ceres::Covariance::Options co;
+    co.min_reciprocal_condition_number = kMinReciprocalCondition;
     co.algorithm_type = ceres::DENSE_SVD;
     co.num_threads = 1;
     ceres::Covariance covariance(co);
@@ -344,12 +362,14 @@ EquationErrorResult fit_equation_error(std::span<const datasets::Record> records
       continue;
     }
     GroupFit g = fit_group(options, names, group.alpha, fit_samples);
+    std::vector<Residual> residuals;
     for (const RecordSamples& s : fit_samples)
-      g.fit.records.push_back(residual_of(s, group_model_cl(options, s, g.estimate.values), false));
+      residuals.push_back(residual_of(s, group_model_cl(options, s, g.estimate.values), false));
     for (const RecordSamples& s : held_samples)
-      g.fit.records.push_back(residual_of(s, group_model_cl(options, s, g.estimate.values), true));
-    g.fit.nrmse = pooled_nrmse(g.fit.records, false);
-    if (!held_samples.empty()) g.fit.holdout_nrmse = pooled_nrmse(g.fit.records, true);
+      residuals.push_back(residual_of(s, group_model_cl(options, s, g.estimate.values), true));
+    g.fit.records.assign(residuals.begin(), residuals.end());
+    g.fit.nrmse = pooled_nrmse(residuals, false);
+    if (!held_samples.empty()) g.fit.holdout_nrmse = pooled_nrmse(residuals, true);
     append_identifiability_warnings(g.fit, options.identifiability);
     result.report.groups.push_back(std::move(g.fit));
     result.estimates.push_back(std::move(g.estimate));
@@ -371,11 +391,11 @@ EquationErrorResult fit_equation_error(std::span<const datasets::Record> records
       result.report.warnings.push_back(alpha_text(a) +
                                        " (held out) lies outside the fitted alpha range: the model holds its end "
                                        "coefficients there");
-    for (std::size_t i : selection.groups[gi].holdout) {
-      const RecordSamples s = samples_of(records[i]);
-      fit.records.push_back(residual_of(s, equation_error_model_cl(result, records[i]), true));
-    }
-    fit.holdout_nrmse = pooled_nrmse(fit.records, true);
+    std::vector<Residual> residuals;
+    for (std::size_t i : selection.groups[gi].holdout)
+      residuals.push_back(residual_of(samples_of(records[i]), equation_error_model_cl(result, records[i]), true));
+    fit.records.assign(residuals.begin(), residuals.end());
+    fit.holdout_nrmse = pooled_nrmse(residuals, true);
   }
   return result;
 }
