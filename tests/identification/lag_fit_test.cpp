@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -179,6 +180,87 @@ TEST(LagFit, RecoversTau1Tau2ClpAndTheHopfAlphaFromNoisyForcedData) {
   std::cout << "Hopf alpha: truth " << hopf_truth << " deg, recovered model " << hopf_fit << " deg\n";
   ASSERT_TRUE(std::isfinite(hopf_truth));
   EXPECT_NEAR(hopf_fit, hopf_truth, 0.2);  // acceptance: within 0.2 deg
+}
+
+// One alpha, a free-to-roll release (steady start) among the forced records, one forced record held out.
+TEST(LagFit, HoldOutFreeRecordsAndTheSingleAlphaModel) {
+  const rom::ModelDefinition truth = truth_model();
+  const auto& lag = dynamic_cast<const rom::LagModel&>(*truth.model);
+  std::vector<datasets::Record> records = campaign_at(truth, 25.0, 21);
+  FreeRecordSpec release;
+  release.alpha = 25.0 * kDeg;
+  release.phi0 = 30.0 * kDeg;
+  release.duration = 3.0;
+  release.sample_interval = 0.005;
+  SyntheticNoise noise;
+  noise.noise_fraction = 0.01;
+  records.push_back(synthesize_free_record(lag, truth.rig, release, noise));
+  LagFitOptions options;
+  options.holdout = {"forced_a25_f1_A10"};
+  const LagFitResult result = fit_lag_model(records, truth.rig, options);
+  ASSERT_EQ(result.report.groups.size(), 1u);
+  const AlphaFit& g = result.report.groups.front();
+  EXPECT_EQ(result.holdout_records, options.holdout);
+  EXPECT_EQ(result.records_used.size(), records.size() - 1);
+  // Hold-out record: simulated with the fitted parameters; its NRMSE is the 1 % noise (bounds +-25 %).
+  EXPECT_GT(g.holdout_nrmse, 0.0075);
+  EXPECT_LT(g.holdout_nrmse, 0.0125);
+  EXPECT_NEAR(result.report.holdout_nrmse(), g.holdout_nrmse, 1e-15);
+  const LagAlphaEstimate& e = result.estimates.front();
+  EXPECT_NEAR(e.tau1.value, 0.020, 0.03 * 0.020);  // within 3 % of the truth
+  EXPECT_NEAR(e.tau2.value, 0.020, 0.03 * 0.020);
+  EXPECT_NEAR(e.clp.value, -0.30, 0.03 * 0.30);
+
+  // simulate_lag_record reproduces the residuals the report states (same kernel, same initial states).
+  for (const datasets::Record& r : records) {
+    if (r.kind == datasets::RecordKind::static_points) continue;
+    const std::vector<double> model = simulate_lag_record(result, r);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < model.size(); ++k) sum += std::pow(model[k] - r.column("Cl")[k], 2);
+    const auto it = std::find_if(g.records.begin(), g.records.end(), [&](const auto& x) { return x.record == r.name; });
+    ASSERT_NE(it, g.records.end());
+    EXPECT_NEAR(std::sqrt(sum / static_cast<double>(model.size())), it->rms, 1e-12 * it->rms) << r.name;
+  }
+  // The free record starts steady; forced records carry free initial states.
+  for (const LagInitialStateEstimate& s : e.initial_states)
+    EXPECT_EQ(s.free, s.record.rfind("forced", 0) == 0) << s.record;
+
+  // One group: scalar coefficients, the static row at alpha -+ 1 deg.
+  const auto model = make_lag_model(result);
+  EXPECT_FALSE(model->tau1().is_table());
+  EXPECT_DOUBLE_EQ(model->tau1().scalar_value(), e.tau1.value);
+  EXPECT_DOUBLE_EQ(model->tau2().scalar_value(), e.tau2.value);
+  EXPECT_DOUBLE_EQ(model->cl_p().scalar_value(), e.clp.value);
+  ASSERT_EQ(model->cl_static().alpha_grid().size(), 2u);
+  EXPECT_NEAR(model->cl_static().alpha_grid()[0], e.alpha - kDeg, 1e-15);
+  EXPECT_NEAR(model->cl_static().alpha_grid()[1], e.alpha + kDeg, 1e-15);
+  for (std::size_t j = 0; j < result.phi_grid.size(); ++j)
+    EXPECT_DOUBLE_EQ(model->cl_static().evaluate(e.alpha + 0.3 * kDeg, result.phi_grid[j]).value, e.cl_static[j]);
+}
+
+TEST(LagFit, RejectsInputsItCannotFit) {
+  const rom::ModelDefinition truth = truth_model();
+  std::vector<datasets::Record> records = campaign_at(truth, 25.0, 1);
+  LagFitOptions options;
+  options.holdout = {"no_such_record"};
+  EXPECT_THROW(fit_lag_model(records, truth.rig, options), std::invalid_argument);
+  options = {};
+  options.alphas = {10.0 * kDeg};
+  EXPECT_THROW(fit_lag_model(records, truth.rig, options), std::invalid_argument);
+  options = {};
+  options.tau1_max = -1.0;
+  EXPECT_THROW(fit_lag_model(records, truth.rig, options), std::invalid_argument);
+  // No static records: Cl_st has nothing to start from.
+  std::vector<datasets::Record> forced_only(records.begin() + 1, records.end());
+  try {
+    fit_lag_model(forced_only, truth.rig);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no static records"), std::string::npos) << e.what();
+  }
+  // A forced record without its Cl column.
+  records[1].columns.pop_back();
+  EXPECT_THROW(fit_lag_model(records, truth.rig), std::invalid_argument);
 }
 
 }  // namespace
