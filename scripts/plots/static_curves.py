@@ -17,7 +17,7 @@ def read_by_alpha(path, columns):
     out = OrderedDict()
     with open(path, encoding="utf-8") as stream:
         for row in csv.DictReader(stream):
-            entry = out.setdefault(float(row["alpha_deg"]), {c: [] for c in columns})
+            entry = out.setdefault(round(float(row["alpha_deg"]), 6), {c: [] for c in columns})
             for c in columns:
                 entry[c].append(float(row[c]))
     return out
@@ -32,8 +32,8 @@ def main(out_dir):
     for i, group in enumerate(summary["static"]):
         color = colors[i % len(colors)]
         alpha = group["alpha_deg"]
-        p = points[alpha]
-        c = curves[alpha]
+        p = points[round(alpha, 6)]  # the CSV holds 12 digits, the JSON 17
+        c = curves[round(alpha, 6)]
         ax.plot(p["phi_deg"], p["cl"], "s", color=color, markersize=3.5)
         lo = [v - s for v, s in zip(c["cl_fit"], c["cl_fit_std"])]
         hi = [v + s for v, s in zip(c["cl_fit"], c["cl_fit_std"])]

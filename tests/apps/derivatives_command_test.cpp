@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 
@@ -38,8 +39,9 @@ ds::RecordConditions conditions(double alpha_deg) {
 double cl_beta(double alpha_deg) { return -0.1 - 0.002 * (alpha_deg - 20); }
 double clp_eff(double alpha_deg) { return 0.004 * (alpha_deg - 20); }
 
-// Exact first harmonic + a 3rd harmonic (orthogonal over the whole periods kept) + an optional start-up
-// transient that the automatic periodicity check must drop.
+// Exact first harmonic + a 3rd harmonic + an optional start-up transient 0.02 (1 - t f / 2)^3 that ends
+// exactly after 2 periods: periods 2, 3, ... agree exactly, so the automatic check must drop exactly 2
+// and the derivatives are then exact.
 ds::Record forced(const std::string& name, double alpha_deg, double f, bool transient) {
   ds::Record r;
   r.name = name;
@@ -56,7 +58,7 @@ ds::Record forced(const std::string& name, double alpha_deg, double f, bool tran
     t.push_back(ti);
     phi.push_back(r.forced->phi0 + dphi * std::sin(w));
     cl.push_back(0.002 + cls * std::sin(w) + clc * std::cos(w) + 0.1 * cls * std::sin(3 * w) +
-                 (transient ? 0.02 * std::exp(-ti * f / 0.3) : 0.0));
+                 (transient && ti * f < 2 ? 0.02 * std::pow(1 - ti * f / 2, 3) : 0.0));
   }
   r.columns = {{"t", t, "s"}, {"phi", phi, "rad"}, {"Cl", cl, "1"}};
   r.provenance.source = "synthetic";
@@ -94,6 +96,11 @@ ds::Record rotary(const std::string& name, double alpha_deg) {
   return r;
 }
 
+bool python_has_matplotlib() {
+  const std::string command = std::string(WINGROCK_PYTHON) + " -c 'import matplotlib' >/dev/null 2>&1";
+  return std::system(command.c_str()) == 0;
+}
+
 std::string write_test_campaign(const TempDir& dir) {
   ds::Campaign c;
   c.description = "derivatives command test";
@@ -119,16 +126,13 @@ TEST(Derivatives, ExactDerivativesEquilibriaPitchforkAndRotarySlope) {
                             "Clp_eff", "Clp_eff_std"})
       EXPECT_TRUE(rec.contains(key)) << key;
     const double alpha = rec["alpha_deg"].get<double>();
-    // Exact signals after transient removal: the transient 0.02 e^{-t f / 0.3} is < 3e-7 after 4 periods
-    // (and checked to be dropped below); remaining leakage into the first harmonic ~1e-7 / Cls ~ 1e-4
-    // relative for f15/f30. f25 has no transient: exact to rounding (1e-10).
-    const double tol = rec["name"] == "f25" ? 1e-10 : 2e-4;
-    EXPECT_NEAR(rec["Cl_beta"].get<double>(), cl_beta(alpha), tol * std::abs(cl_beta(alpha))) << rec["name"];
-    EXPECT_NEAR(rec["Clp_eff"].get<double>(), clp_eff(alpha), std::max(tol * std::abs(clp_eff(alpha)), 1e-10))
-        << rec["name"];
-    EXPECT_NEAR(rec["Cl_beta_sin_alpha"].get<double>(), cl_beta(alpha) * std::sin(alpha * kDeg), 2e-4 * 0.1);
-    EXPECT_DOUBLE_EQ(rec["amplitude_deg"].get<double>(), 4.0);
-    if (rec["name"] != "f25") EXPECT_GE(rec["periods_dropped"].get<int>(), 2) << rec["name"];
+    // Exact periodic signals once the transient is dropped: eq. 9 to rounding (1e-10 absolute).
+    EXPECT_NEAR(rec["Cl_beta"].get<double>(), cl_beta(alpha), 1e-10) << rec["name"];
+    EXPECT_NEAR(rec["Clp_eff"].get<double>(), clp_eff(alpha), 1e-10) << rec["name"];
+    EXPECT_NEAR(rec["Cl_beta_sin_alpha"].get<double>(), cl_beta(alpha) * std::sin(alpha * kDeg), 1e-10);
+    EXPECT_NEAR(rec["amplitude_deg"].get<double>(), 4.0, 1e-12);
+    EXPECT_EQ(rec["periods_dropped"].get<int>(), rec["name"] == "f25" ? 0 : 2) << rec["name"];
+    EXPECT_TRUE(rec["periodic"].get<bool>());
   }
   EXPECT_EQ(j["records"][1]["rotation_sense"], "clockwise");  // Clp_eff > 0 at 25 deg
   EXPECT_EQ(j["records"][0]["rotation_sense"], "counterclockwise");
@@ -163,10 +167,8 @@ TEST(Derivatives, OutputFolderHoldsTablesAndPlots) {
   const std::string out = dir / "run";
   const RunResult r = run({"derivatives", campaign, "--out", out, "--transient-periods", "4"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // plots ran
   for (const char* name : {"derivatives.json", "derivatives.csv", "forced_loops.csv", "forced_ellipses.csv",
-                           "static_points.csv", "static_curves.csv", "rotary_points.csv", "forced_loops.png",
-                           "derivatives_vs_alpha.png", "static_curves.png", "rotary_slopes.png", "forced_loops.svg"})
+                           "static_points.csv", "static_curves.csv", "rotary_points.csv"})
     EXPECT_TRUE(fs::exists(fs::path(out) / name)) << name;
   const auto j = read_json(out + "/derivatives.json");
   EXPECT_EQ(j["records"][0]["periods_dropped"], 4);  // user-set count honoured
@@ -174,6 +176,11 @@ TEST(Derivatives, OutputFolderHoldsTablesAndPlots) {
   std::size_t staged = 0;
   for (const auto& e : fs::directory_iterator(dir.path())) staged += e.path().filename().string().find(".tmp-") != std::string::npos;
   EXPECT_EQ(staged, 0u);
+  if (!python_has_matplotlib()) GTEST_SKIP() << WINGROCK_PYTHON << " has no matplotlib: plots not checked";
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // every plot script ran
+  for (const char* name : {"forced_loops", "derivatives_vs_alpha", "static_curves", "rotary_slopes"})
+    for (const char* ext : {".png", ".svg"})
+      EXPECT_GT(fs::file_size(fs::path(out) / (std::string(name) + ext)), 1000u) << name << ext;
 }
 
 TEST(Derivatives, BadInputExitsTwoNamingTheFileOrOption) {
