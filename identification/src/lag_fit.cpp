@@ -125,6 +125,7 @@ struct DynamicResidual {
   bool table_free;
   RobustLoss loss;
   double loss_scale;
+  double weight = 1.0;  // 1 / the record's noise level (per-record weighting), else 1
 
   template <class T>
   bool operator()(T const* const* blocks, T* residuals) const {
@@ -137,7 +138,7 @@ struct DynamicResidual {
     pchip_slopes(grid->data(), y.data(), n, s.data());
     simulate_record(*data, theta, x0, *grid, y.data(), s.data(), residuals);
     for (std::size_t k = 0; k < data->cl.size(); ++k)
-      residuals[k] = lag_detail::robust_residual(T(residuals[k] - data->cl[k]), loss, loss_scale);
+      residuals[k] = weight * lag_detail::robust_residual(T(residuals[k] - data->cl[k]), loss, loss_scale);
     return true;
   }
 };
@@ -148,6 +149,7 @@ struct StaticResidual {
   const std::vector<double>* grid;
   RobustLoss loss;
   double loss_scale;
+  double weight = 1.0;
 
   template <class T>
   bool operator()(T const* const* blocks, T* residuals) const {
@@ -155,7 +157,7 @@ struct StaticResidual {
     std::vector<T> s(n);
     pchip_slopes(grid->data(), blocks[0], n, s.data());
     for (std::size_t i = 0; i < data->phi.size(); ++i)
-      residuals[i] = lag_detail::robust_residual(
+      residuals[i] = weight * lag_detail::robust_residual(
           T(pchip_evaluate(grid->data(), blocks[0], s.data(), n, T(data->phi[i])) - data->cl[i]), loss, loss_scale);
     return true;
   }
@@ -394,6 +396,44 @@ double pooled(const std::vector<RecordResidual>& records, bool holdout) {
 
 std::string phi_node_name(double phi) { return "cl_st[" + number(phi * kDegPerRad) + "]"; }
 
+// Noise level of each residual block at the current optimum: sigma_r^2 = SSR_r / (N_r - h_r), h_r the
+// sum of the block's leverages (diagonal of the hat matrix J (J^T J)^+ J^T, from a rank-revealing QR of
+// the whole Jacobian), i.e. the block's share of the fitted degrees of freedom. A block with less than
+// one residual degree of freedom, or no residual, gets the pooled level.
+std::vector<double> record_noise_levels(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks,
+                                        const std::vector<int>& sizes) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.residual_blocks = blocks;
+  eo.apply_loss_function = true;
+  std::vector<double> residuals;
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  problem.Evaluate(eo, &cost, &residuals, nullptr, &crs);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row)
+    for (int i = crs.rows[row]; i < crs.rows[row + 1]; ++i) jacobian(row, crs.cols[i]) = crs.values[i];
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(jacobian);
+  const Eigen::Index rank = qr.rank();
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(jacobian.rows(), rank);
+  const Eigen::VectorXd leverage = q.rowwise().squaredNorm();
+  const double total_dof = static_cast<double>(jacobian.rows() - rank);
+  const double pooled = total_dof > 0.0 ? 2.0 * cost / total_dof : 0.0;
+  std::vector<double> sigma(blocks.size());
+  Eigen::Index offset = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    double ssr = 0.0, h = 0.0;
+    for (int i = 0; i < sizes[b]; ++i) {
+      ssr += residuals[offset + i] * residuals[offset + i];
+      h += leverage[offset + i];
+    }
+    offset += sizes[b];
+    const double dof = static_cast<double>(sizes[b]) - h;
+    const double level = dof >= 1.0 && ssr > 0.0 ? ssr / dof : pooled;
+    sigma[b] = level > 0.0 ? std::sqrt(level) : 1.0;
+  }
+  return sigma;
+}
+
 struct GroupOutcome {
   AlphaFit fit;
   LagAlphaEstimate estimate;
@@ -450,11 +490,19 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
     if (!d.holdout) fit_dynamic.push_back(&d);
   std::vector<double> x0s(fit_dynamic.size(), 0.0);
   ceres::Problem problem;
+  // Per fitted record in the problem: its residual block, functor weight and sample count (for the
+  // per-record weighting).
+  std::vector<ceres::ResidualBlockId> block_ids;
+  std::vector<double*> weights;
+  std::vector<int> block_sizes;
   for (std::size_t i = 0; i < fit_dynamic.size(); ++i) {
     const DynamicData& d = *fit_dynamic[i];
     if (d.free_x0) simulate_double(d, theta, grid, static_row, true, &x0s[i]);
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<DynamicResidual, 4>(new DynamicResidual{
-        &d, &grid, &static_row.y, d.free_x0, options.fit_static, loss, options.robust_loss_scale});
+    auto* functor = new DynamicResidual{&d, &grid, &static_row.y, d.free_x0, options.fit_static, loss,
+                                        options.robust_loss_scale};
+    weights.push_back(&functor->weight);
+    block_sizes.push_back(static_cast<int>(d.t.size()));
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<DynamicResidual, 4>(functor);
     std::vector<double*> blocks{theta.data()};
     cost->AddParameterBlock(3);
     if (d.free_x0) {
@@ -466,16 +514,18 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
       blocks.push_back(table.data());
     }
     cost->SetNumResiduals(static_cast<int>(d.t.size()));
-    problem.AddResidualBlock(cost, nullptr, blocks);
+    block_ids.push_back(problem.AddResidualBlock(cost, nullptr, blocks));
   }
   if (options.fit_static)
     for (const StaticData& s : group.statics) {
       if (s.holdout) continue;
-      auto* cost = new ceres::DynamicAutoDiffCostFunction<StaticResidual, 4>(
-          new StaticResidual{&s, &grid, loss, options.robust_loss_scale});
+      auto* functor = new StaticResidual{&s, &grid, loss, options.robust_loss_scale};
+      weights.push_back(&functor->weight);
+      block_sizes.push_back(static_cast<int>(s.phi.size()));
+      auto* cost = new ceres::DynamicAutoDiffCostFunction<StaticResidual, 4>(functor);
       cost->AddParameterBlock(static_cast<int>(ng));
       cost->SetNumResiduals(static_cast<int>(s.phi.size()));
-      problem.AddResidualBlock(cost, nullptr, table.data());
+      block_ids.push_back(problem.AddResidualBlock(cost, nullptr, table.data()));
     }
   for (int i = 0; i < 3; ++i) {
     problem.SetParameterLowerBound(theta.data(), i, lower[i]);
@@ -488,6 +538,20 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
   out.estimate.polish_iterations = static_cast<int>(summary.iterations.size()) - 1;
   out.estimate.residual_evaluations = summary.num_residual_evaluations;
   out.estimate.jacobian_evaluations = summary.num_jacobian_evaluations;
+  std::string weighting_text;
+  if (options.record_weighting == "per_record" && block_ids.size() >= 2) {
+    const std::vector<double> sigma = record_noise_levels(problem, block_ids, block_sizes);
+    for (std::size_t r = 0; r < weights.size(); ++r) *weights[r] = 1.0 / sigma[r];
+    ceres::Solver::Summary second;
+    ceres::Solve(solver_options(options), &problem, &second);
+    if (!second.IsSolutionUsable())
+      throw std::runtime_error(alpha_text(group.alpha) + ": the weighted Ceres polish failed: " + second.BriefReport());
+    out.estimate.polish_iterations += static_cast<int>(second.iterations.size()) - 1;
+    out.estimate.residual_evaluations += second.num_residual_evaluations;
+    out.estimate.jacobian_evaluations += second.num_jacobian_evaluations;
+    summary = second;
+    weighting_text = " (records weighted by their noise levels)";
+  }
   const Row row = options.fit_static ? make_row(table, grid) : static_row;
 
   // Residuals, SSR and counts over the fitted records; hold-out records simulated.
@@ -541,6 +605,17 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
   out.fit.nrmse = pooled(out.fit.records, false);
   out.fit.holdout_nrmse = pooled(out.fit.records, true);
 
+  // sigma^2 of the (weighted) residuals in the problem: 2 x Ceres' cost = sum of weighted squares, plus
+  // the static points outside the problem (held row) at unit weight.
+  double weighted_ssr = 2.0 * summary.final_cost;
+  if (!options.fit_static)
+    for (const RecordResidual& r : out.fit.records)
+      if (!r.holdout && std::find_if(group.statics.begin(), group.statics.end(), [&](const StaticData& s) {
+                          return s.name == r.record;
+                        }) != group.statics.end())
+        weighted_ssr += r.rms * r.rms * static_cast<double>(r.samples);
+  const double sigma2 = n > k ? weighted_ssr / static_cast<double>(n - k) : kNaN;
+
   // Stage 4: covariance of the listed parameters (the full problem's, marginalised), scaled by sigma^2.
   const std::size_t listed = 3 + (options.fit_static ? ng : 0);
   Eigen::MatrixXd covariance;
@@ -555,10 +630,10 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
     if (options.fit_static) blocks.push_back(table.data());
     if (cov.Compute(blocks, &problem)) {
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(listed, listed);
-      if (cov.GetCovarianceMatrix(blocks, c.data()) && c.allFinite()) covariance = c * ic.sigma2;
+      if (cov.GetCovarianceMatrix(blocks, c.data()) && c.allFinite()) covariance = c * sigma2;
     }
   }
-  const bool have_covariance = covariance.rows() == static_cast<Eigen::Index>(listed) && std::isfinite(ic.sigma2);
+  const bool have_covariance = covariance.rows() == static_cast<Eigen::Index>(listed) && std::isfinite(sigma2);
 
   std::vector<double> values{theta[0], theta[1], theta[2]};
   std::vector<std::string> names{"tau1_s", "tau2_s", "Clp"};
@@ -601,7 +676,7 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
 
   out.fit.solver_summary = global_text + "; Ceres LM: " + std::to_string(out.estimate.polish_iterations) +
                            " iterations, cost " + number(2.0 * summary.final_cost) + ", " +
-                           ceres::TerminationTypeToString(summary.termination_type);
+                           ceres::TerminationTypeToString(summary.termination_type) + weighting_text;
   append_identifiability_warnings(out.fit, options.identifiability);
   return out;
 }
@@ -639,6 +714,8 @@ std::string LagFitOptions::validate() const {
     return broken("robust_loss_scale", robust_loss_scale, "finite and > 0");
   if (max_iterations <= 0) return broken("max_iterations", max_iterations, "> 0");
   if (!(function_tolerance > 0.0)) return broken("function_tolerance", function_tolerance, "> 0");
+  if (record_weighting != "per_record" && record_weighting != "uniform")
+    return "record_weighting must be per_record or uniform, got '" + record_weighting + "'";
   if (const std::string e = identifiability.validate(); !e.empty()) return "identifiability: " + e;
   for (double a : alphas)
     if (!std::isfinite(a)) return "alphas must be finite";

@@ -238,6 +238,49 @@ TEST(LagFit, HoldOutFreeRecordsAndTheSingleAlphaModel) {
     EXPECT_DOUBLE_EQ(model->cl_static().evaluate(e.alpha + 0.3 * kDeg, result.phi_grid[j]).value, e.cl_static[j]);
 }
 
+// Static points 20 times noisier than the forced records: per-record weighting gives the nodes that only
+// static points determine (cl_st[-80], the end of the sweep) the static noise as standard error; one
+// pooled noise level would give them about the forced records' level instead.
+TEST(LagFit, PerRecordWeightingGivesEachRecordItsOwnNoiseLevel) {
+  const rom::ModelDefinition truth = truth_model();
+  const auto& lag = dynamic_cast<const rom::LagModel&>(*truth.model);
+  const double static_sigma = 2e-3, forced_sigma = 1e-4;
+  std::vector<datasets::Record> records;
+  SyntheticNoise noise;
+  noise.noise_std = static_sigma;
+  records.push_back(synthesize_static_record(lag, truth.rig, 25.0 * kDeg, lag.cl_static().phi_grid(), noise));
+  noise.noise_std = forced_sigma;
+  for (double f : {0.5, 1.0, 2.0})
+    for (double a : {5.0, 10.0, 20.0}) {
+      ForcedRecordSpec spec;
+      spec.alpha = 25.0 * kDeg;
+      spec.amplitude = a * kDeg;
+      spec.frequency = f;
+      spec.duration = 2.0;
+      spec.sample_interval = 0.005;
+      records.push_back(synthesize_forced_record(lag, truth.rig, spec, noise));
+    }
+  auto end_node_std = [&](const std::string& weighting) {
+    LagFitOptions options;
+    options.record_weighting = weighting;
+    const LagFitResult r = fit_lag_model(records, truth.rig, options);
+    const LagAlphaEstimate& e = r.estimates.front();
+    std::cout << weighting << ": tau1 " << format_estimate(e.tau1) << ", tau2 " << format_estimate(e.tau2)
+              << ", Clp " << format_estimate(e.clp) << ", std of cl_st[-80] " << e.cl_static_std.front() << "\n";
+    for (const auto& [est, exact] : {std::pair{e.tau1, 0.02}, std::pair{e.tau2, 0.02}, std::pair{e.clp, -0.3}})
+      EXPECT_LE(std::abs(est.value - exact), 2.0 * est.std) << weighting;  // consistent: within 2 sigma
+    return e.cl_static_std.front();
+  };
+  // The end node is the end point itself: its standard error is the static noise. The record's noise
+  // level is estimated from its few residual degrees of freedom (17 points minus their leverage), so
+  // only a factor of 2 is asked for; the pooled level is ~15 times too small.
+  const double weighted = end_node_std("per_record");
+  EXPECT_GT(weighted / static_sigma, 0.5);
+  EXPECT_LT(weighted / static_sigma, 2.0);
+  const double pooled = end_node_std("uniform");
+  EXPECT_LT(pooled / static_sigma, 0.2);
+}
+
 TEST(LagFit, RejectsInputsItCannotFit) {
   const rom::ModelDefinition truth = truth_model();
   std::vector<datasets::Record> records = campaign_at(truth, 25.0, 1);

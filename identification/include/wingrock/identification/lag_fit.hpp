@@ -14,8 +14,9 @@
 // (2) an NLopt global search of the summed squares over the (tau1, tau2, Clp) box with the static row
 // held and steady initial states; (3) a Ceres Levenberg-Marquardt polish of everything free (tau1,
 // tau2, Clp, free initial states, and the static row with fit_static) with automatic derivatives and the
-// options' robust loss; (4) covariance by ceres::Covariance at the optimum scaled by
-// sigma^2 = SSR / (n - k), standard errors, correlations, NRMSE per record, AIC/BIC and hold-out
+// options' robust loss (with per-record weighting, a second polish with each record's residuals
+// divided by its noise level); (4) covariance by ceres::Covariance at the optimum scaled by
+// sigma^2 = (weighted) SSR / (n - k), standard errors, correlations, NRMSE per record, AIC/BIC and hold-out
 // records simulated with the fitted parameters.
 //
 // Counting: n = dynamic samples + static points of the fitted records; k = 3 + the static row's node
@@ -88,6 +89,14 @@ struct LagFitOptions {
   double robust_loss_scale = 1e-3;   // Cl units, > 0 (the residual size where the loss bends)
   int max_iterations = 100;          // > 0
   double function_tolerance = 1e-12;  // > 0, Ceres' relative cost change for convergence
+  // "per_record": after a first polish, each record's residuals are divided by its own noise level
+  // sigma_r (sigma_r^2 = SSR_r / (N_r - h_r), h_r the record's share of the fitted degrees of freedom
+  // from the leverages), and the polish is repeated, so records of different noise (static and
+  // dynamic rigs, small and large amplitudes) weigh by their information and the covariance is right
+  // for each. "uniform" (default): one noise level for the group (plain least squares). Measured on
+  // the recovery campaign of docs/verification/lag-fit.md, per_record stays within 2 sigma but is
+  // less accurate for tau2 (it favours the small, nearly linear records) and shifts the correlations.
+  std::string record_weighting = "uniform";
 
   IdentifiabilityOptions identifiability;
 
