@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -448,13 +449,21 @@ int run_derivatives(const DerivativesSettings& s, const CommandContext& context)
     write_text_atomically(stage.file("derivatives.json"), text);
     write_csvs(stage, forced, statics, rotary);
     if (s.plots) {
+      // The scripts are independent (each reads the data files and writes its own plot): run them at
+      // once, so the wall time is one python start-up rather than four.
+      std::vector<std::string> scripts;
+      if (!forced.empty()) scripts.insert(scripts.end(), {"forced_loops.py", "derivatives_vs_alpha.py"});
+      if (!statics.empty()) scripts.push_back("static_curves.py");
+      if (!rotary.empty()) scripts.push_back("rotary_slopes.py");
       const std::string dir = stage.staging().string();
-      if (!forced.empty()) {
-        run_plot_script("forced_loops.py", {dir}, context.err);
-        run_plot_script("derivatives_vs_alpha.py", {dir}, context.err);
+      std::vector<std::ostringstream> warnings(scripts.size());
+      std::vector<std::future<bool>> runs;
+      for (std::size_t i = 0; i < scripts.size(); ++i)
+        runs.push_back(std::async(std::launch::async, [&, i] { return run_plot_script(scripts[i], {dir}, warnings[i]); }));
+      for (std::size_t i = 0; i < scripts.size(); ++i) {
+        runs[i].get();
+        context.err << warnings[i].str();
       }
-      if (!statics.empty()) run_plot_script("static_curves.py", {dir}, context.err);
-      if (!rotary.empty()) run_plot_script("rotary_slopes.py", {dir}, context.err);
     }
     stage.commit();
   }
