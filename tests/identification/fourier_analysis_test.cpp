@@ -125,11 +125,12 @@ TEST(FourierAnalysis, NonUniformSamplingIsExact) {
   EXPECT_NEAR(d.clp_eff.value, truth.clp_eff, 1e-10);
 }
 
-// A decaying start-up transient 0.01 e^{-t/0.15 s} (2.5 times the Cl amplitude at t = 0): the periodicity
-// check must drop the periods where it is visible. At 2 Hz the transient is 0.01 e^{-0.5/0.15 i} at the
-// start of period i: relative to the amplitude ~0.0041 it is 0.87 (i = 1), 0.031 (i = 2), 0.0011 (i = 3),
-// so with a 2 % tolerance on consecutive-period mismatch 2 or 3 periods are dropped; what remains
-// (< 4e-6 absolute) moves Clp_eff by < 1e-3 relative.
+// A decaying start-up transient 0.01 e^{-t/0.15 s} (2.1 times the first-harmonic amplitude A = 0.0047 at
+// t = 0): the periodicity check must drop the periods where it is visible. At 2 Hz the transient falls
+// by e^{-0.5/0.15} = 0.036 per period, so the mismatch of periods (i, i+1) relative to A falls from ~1 by
+// that factor per period (measured 0.82, 0.029, 0.0010, ...): with the 2 % tolerance 2 (or, with a
+// slightly different decay, 3) periods are dropped; what remains (< 1.5e-5 absolute, decaying) moves
+// the derivatives by < 1e-3 relative.
 TEST(FourierAnalysis, AutomaticTransientRemovalDropsTheStartUp) {
   const Truth truth;
   const auto m = motion_at();
