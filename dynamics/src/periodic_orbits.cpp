@@ -4,8 +4,8 @@
 //   h_j-scaled collocation at the Gauss points:  sum_l D(k,l) u_{jm+l} - h_j T f(u(g_jk), lambda) = 0,
 //   periodicity u_0 - u_{N-1} = 0, integral phase condition  int <u - u_ref, u_ref'> ds = 0,
 //   and the pseudo-arclength condition <<z - z_0, t_0>> = ds in the integral L2 product (as AUTO).
-// Newton's linear systems are solved by condensation of the interior nodes and sparse LU of the reduced
-// system; Floquet multipliers come from the condensed
+// Newton's linear systems are solved by condensation of the interior nodes and block elimination of the
+// reduced periodic chain (colloc_linear_algebra.hpp); Floquet multipliers come from the condensed
 // collocation Jacobian (per-interval transfer matrices), as AUTO's FLOWKM.
 
 #include "wingrock/dynamics/periodic_orbits.hpp"
@@ -23,10 +23,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <Eigen/QR>
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 
+#include "colloc_linear_algebra.hpp"
 #include "collocation_mesh.hpp"
 
 namespace wingrock::dynamics {
@@ -41,6 +39,9 @@ constexpr double kParameterWeight = 1.0;
 constexpr int kAdaptEvery = 3;
 // Newton iterations with a fresh Jacobian before chord iterations (AUTO's NWTN).
 constexpr int kFullNewton = 3;
+// Largest distance (relative max-norm) from the point of the last factorisation at which the Floquet
+// multipliers are taken from its condensed blocks; the error in the multipliers is of this order.
+constexpr double kCondensedDrift = 1e-8;
 // Step halvings allowed in one Newton solve when a step raises the residual.
 constexpr int kMaxHalvings = 30;
 
@@ -129,7 +130,10 @@ class CollocationProblem {
     lam(p_) = z(index_parameter());
     const auto u = profile(z);
     residual.resize(size());
-    if (with_jacobian) blocks_.resize(ntst_);
+    if (with_jacobian) {
+      blocks_.resize(ntst_);
+      assembled_z_ = z;
+    }
     Vector x(n_), du(n_);
     for (int j = 0; j < ntst_; ++j) {
       const double h = mesh_[j + 1] - mesh_[j];
@@ -227,6 +231,9 @@ class CollocationProblem {
   bool tangent(const Vector& z, const Vector& phase, const Vector& z_ref, const Vector& orientation, Vector& t,
                bool reuse_factorisation = false) {
     if (!reuse_factorisation || drift_since_factor_ > 1e-6 * (1.0 + z.lpNorm<Eigen::Infinity>())) {
+      if (debug_enabled())
+        std::fprintf(stderr, "[cycles] tangent: new factorisation (reuse %d, drift %.3e)\n", reuse_factorisation ? 1 : 0,
+                     drift_since_factor_);
       Vector residual;
       const Vector row = weights_.cwiseProduct(orientation);
       assemble(z, phase, z_ref, row, 0.0, residual);
@@ -240,109 +247,69 @@ class CollocationProblem {
     return true;
   }
 
-  // Condensation of the interior nodes (as AUTO): on interval j, with C_j the columns of the m - 1
-  // interior nodes and K_j those of [v_j, v_{j+1}, T, lambda], Q_j^T [C_j K_j] = [R_j  Q^T K_top; 0  Q^T K_bot]
-  // eliminates the interior nodes; the n bottom rows of every interval, the periodicity and the two
-  // dense rows form a reduced dense system in (v_0..v_NTST, T, lambda), solved by LU.
+  // Condensation of the interior nodes (as AUTO): on interval j, Gaussian elimination with row pivoting
+  // of the columns of the m - 1 interior nodes leaves n rows in [v_j, v_{j+1}, T, lambda]; these, the
+  // periodicity and the two dense rows (their interior parts eliminated) form the reduced system,
+  // a periodic block-bidiagonal chain with a border solved by collocation::PeriodicChainLU.
   bool factor() {
     const int interior = (m_ - 1) * n_;
     const int reduced = (ntst_ + 1) * n_ + 2;
-    qr_.resize(ntst_);
-    elimination_.resize(ntst_);
-    reduced_.setZero(reduced, reduced);  // dense scratch; factorised as sparse (see below)
-    Matrix k(m_ * n_, 2 * n_ + 2), qtk;
+    factored_mesh_version_ = -1;
+    condensation_.resize(ntst_);
+    interval_rows_.resize(ntst_);
     for (int j = 0; j < ntst_; ++j) {
-      const Matrix& e = blocks_[j];
-      k.leftCols(n_) = e.leftCols(n_);
-      k.middleCols(n_, n_) = e.middleCols(m_ * n_, n_);
-      k.rightCols(2) = e.rightCols(2);
-      if (interior > 0) {
-        qr_[j].compute(e.middleCols(n_, interior));
-        qtk = qr_[j].householderQ().adjoint() * k;
-        elimination_[j] = qr_[j].matrixQR().topLeftCorner(interior, interior).triangularView<Eigen::Upper>().solve(
-            qtk.topRows(interior));
-      } else {
-        qtk = k;
-      }
-      const auto bottom = qtk.bottomRows(n_);
-      reduced_.block(j * n_, j * n_, n_, 2 * n_) = bottom.leftCols(2 * n_);
-      reduced_.block(j * n_, reduced - 2, n_, 2) = bottom.rightCols(2);
+      if (!blocks_[j].allFinite() || !condensation_[j].factor(blocks_[j], n_, interior)) return false;
+      interval_rows_[j] = condensation_[j].condensed_rows();
     }
-    const int prow = ntst_ * n_;
-    reduced_.block(prow, 0, n_, n_).setIdentity();
-    reduced_.block(prow, ntst_ * n_, n_, n_) = -Matrix::Identity(n_, n_);
+    border_.resize(2, reduced);
     for (int d = 0; d < 2; ++d) {
-      const int row = prow + n_ + d;
-      for (int j = 0; j <= ntst_; ++j) reduced_.block(row, j * n_, 1, n_) = dense_rows_.block(d, j * m_ * n_, 1, n_);
-      reduced_.block(row, reduced - 2, 1, 2) = dense_rows_.block(d, size() - 2, 1, 2);
+      for (int j = 0; j <= ntst_; ++j) border_.block(d, j * n_, 1, n_) = dense_rows_.block(d, j * m_ * n_, 1, n_);
+      border_.block(d, reduced - 2, 1, 2) = dense_rows_.block(d, size() - 2, 1, 2);
       if (interior == 0) continue;
       for (int j = 0; j < ntst_; ++j) {
-        const Eigen::RowVectorXd coupling =
-            dense_rows_.block(d, (j * m_ + 1) * n_, 1, interior) * elimination_[j];  // 1 x (2n+2)
-        reduced_.block(row, j * n_, 1, 2 * n_) -= coupling.head(2 * n_);
-        reduced_.block(row, reduced - 2, 1, 2) -= coupling.tail(2);
+        coupling_.noalias() = dense_rows_.block(d, (j * m_ + 1) * n_, 1, interior) * condensation_[j].elimination();
+        border_.block(d, j * n_, 1, 2 * n_) -= coupling_.head(2 * n_);
+        border_.block(d, reduced - 2, 1, 2) -= coupling_.tail(2);
       }
     }
-    // Sparse LU of the reduced system (block bidiagonal plus borders). A dense LU would do as well,
-    // but Eigen's blocked dense LU spawns OpenMP threads that stall on a loaded machine.
-    if (!reduced_.allFinite()) return false;
-    // Structural pattern (explicit zeros kept) so that the ordering is analysed once per problem.
-    triplets_.clear();
-    for (int j = 0; j < ntst_; ++j)
-      for (int r = j * n_; r < (j + 1) * n_; ++r) {
-        for (int c = j * n_; c < (j + 2) * n_; ++c) triplets_.emplace_back(r, c, reduced_(r, c));
-        for (int c = reduced - 2; c < reduced; ++c) triplets_.emplace_back(r, c, reduced_(r, c));
-      }
-    for (int r = 0; r < n_; ++r) {
-      triplets_.emplace_back(prow + r, r, reduced_(prow + r, r));
-      triplets_.emplace_back(prow + r, ntst_ * n_ + r, reduced_(prow + r, ntst_ * n_ + r));
-    }
-    for (int r = prow + n_; r < reduced; ++r)
-      for (int c = 0; c < reduced; ++c) triplets_.emplace_back(r, c, reduced_(r, c));
-    reduced_sparse_.resize(reduced, reduced);
-    reduced_sparse_.setFromTriplets(triplets_.begin(), triplets_.end());
-    if (!pattern_analyzed_) {
-      reduced_lu_.analyzePattern(reduced_sparse_);
-      pattern_analyzed_ = true;
-    }
-    reduced_lu_.factorize(reduced_sparse_);
-    return reduced_lu_.info() == Eigen::Success;
+    if (!border_.allFinite() || !chain_.factor(interval_rows_, border_)) return false;
+    factored_z_ = assembled_z_;
+    factored_mesh_version_ = mesh_version_;
+    return true;
   }
 
   // Solution of J x = rhs with the factorisation of factor(); rows ordered as in assemble().
   Vector solve(const Vector& rhs) {
     const int interior = (m_ - 1) * n_;
     const int reduced = (ntst_ + 1) * n_ + 2;
-    Vector r(reduced);
+    reduced_rhs_.resize(reduced);
     interior_rhs_.resize(ntst_);
-    Vector t;
     for (int j = 0; j < ntst_; ++j) {
-      t = rhs.segment(j * m_ * n_, m_ * n_);
-      if (interior > 0) {
-        t = qr_[j].householderQ().adjoint() * t;
-        interior_rhs_[j] = qr_[j].matrixQR().topLeftCorner(interior, interior).triangularView<Eigen::Upper>().solve(
-            t.head(interior));
-      }
-      r.segment(j * n_, n_) = t.tail(n_);
+      interval_rhs_ = rhs.segment(j * m_ * n_, m_ * n_);
+      condensation_[j].apply(interval_rhs_.data());
+      interior_rhs_[j] = interval_rhs_.head(interior);
+      reduced_rhs_.segment(j * n_, n_) = interval_rhs_.tail(n_);
     }
     const int prow = ntst_ * m_ * n_;
-    r.segment(ntst_ * n_, n_) = rhs.segment(prow, n_);
+    reduced_rhs_.segment(ntst_ * n_, n_) = rhs.segment(prow, n_);
     for (int d = 0; d < 2; ++d) {
       double value = rhs(size() - 2 + d);
       if (interior > 0)
         for (int j = 0; j < ntst_; ++j)
           value -= dense_rows_.row(d).segment((j * m_ + 1) * n_, interior).dot(interior_rhs_[j]);
-      r(ntst_ * n_ + n_ + d) = value;
+      reduced_rhs_(ntst_ * n_ + n_ + d) = value;
     }
-    const Vector y = reduced_lu_.solve(r);
+    chain_.solve(reduced_rhs_, reduced_x_);
+    const Vector& y = reduced_x_;
     Vector x(size());
     for (int j = 0; j <= ntst_; ++j) x.segment(j * m_ * n_, n_) = y.segment(j * n_, n_);
     x.tail(2) = y.tail(2);
     if (interior > 0) {
-      Vector boundary(2 * n_ + 2);
+      boundary_.resize(2 * n_ + 2);
       for (int j = 0; j < ntst_; ++j) {
-        boundary << y.segment(j * n_, 2 * n_), y.tail(2);
-        x.segment((j * m_ + 1) * n_, interior) = interior_rhs_[j] - elimination_[j] * boundary;
+        boundary_ << y.segment(j * n_, 2 * n_), y.tail(2);
+        x.segment((j * m_ + 1) * n_, interior) = interior_rhs_[j];
+        x.segment((j * m_ + 1) * n_, interior).noalias() -= condensation_[j].elimination() * boundary_;
       }
     }
     return x;
@@ -350,7 +317,26 @@ class CollocationProblem {
 
   // Monodromy matrix from the collocation equations: on interval j the linearised collocation
   // equations B0 v_0 + B1 [v_1..v_m] = 0 give v_m = M_j v_0; M = M_{NTST-1} ... M_0.
+  // When the last factorisation is on this mesh at a Jacobian within kCondensedDrift of z, M_j comes
+  // from its condensed rows A_j v_j + B_j v_{j+1} = 0 (the same equations with the interior
+  // eliminated: M_j = -B_j^{-1} A_j, as AUTO's FLOWKM); otherwise the Jacobian is evaluated at z.
   Matrix monodromy(const Vector& z) {
+    if (factored_mesh_version_ == mesh_version_ && factored_z_.size() == z.size() &&
+        (z - factored_z_).lpNorm<Eigen::Infinity>() <= kCondensedDrift * (1.0 + z.lpNorm<Eigen::Infinity>())) {
+      Matrix total = Matrix::Identity(n_, n_);
+      bool ok = true;
+      for (int j = 0; j < ntst_ && ok; ++j) {
+        const Matrix& rows = condensation_[j].condensed_rows();
+        const Eigen::PartialPivLU<Matrix> right(rows.middleCols(n_, n_));
+        total = -right.solve(rows.leftCols(n_) * total);
+        ok = total.allFinite();
+      }
+      if (ok) return total;
+    }
+    return monodromy_from_jacobian(z);
+  }
+
+  Matrix monodromy_from_jacobian(const Vector& z) {
     const double period = z(index_period());
     Vector lam = lambda_;
     lam(p_) = z(index_parameter());
@@ -394,6 +380,7 @@ class CollocationProblem {
 
  private:
   void update_weights() {
+    ++mesh_version_;
     weights_ = Vector::Zero(size());
     for (int j = 0; j < ntst_; ++j) {
       const double h = mesh_[j + 1] - mesh_[j];
@@ -414,16 +401,18 @@ class CollocationProblem {
   Matrix fx_;
   std::vector<Matrix> blocks_;        // per interval: m n x ((m+1) n + 2)
   Matrix dense_rows_;                 // phase and last rows, 2 x size()
-  std::vector<Eigen::HouseholderQR<Matrix>> qr_;
-  std::vector<Matrix> elimination_;   // R_j^{-1} (Q_j^T K_j)_top
+  std::vector<collocation::IntervalCondensation> condensation_;
+  std::vector<Matrix> interval_rows_;  // condensed rows per interval: n x (2n + 2)
+  Matrix border_;                      // phase and last rows on the reduced unknowns
+  Eigen::RowVectorXd coupling_;
+  collocation::PeriodicChainLU chain_;
   std::vector<Vector> interior_rhs_;
-  Matrix reduced_;
-  Eigen::SparseMatrix<double> reduced_sparse_;
-  std::vector<Eigen::Triplet<double>> triplets_;
-  bool pattern_analyzed_ = false;
+  Vector interval_rhs_, reduced_rhs_, reduced_x_, boundary_;
+  // Point of the Jacobian in blocks_, and of the one factorised, with the mesh it was on.
+  Vector assembled_z_, factored_z_;
+  int mesh_version_ = 0, factored_mesh_version_ = -1;
   double drift_since_factor_ = std::numeric_limits<double>::infinity();
   bool force_factor_ = false;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> reduced_lu_;
 };
 
 int trivial_index(const Eigen::VectorXcd& mu) {
