@@ -314,3 +314,39 @@ TEST(FourierAnalysis, RejectsBadInput) {
   EXPECT_THROW(wid::forced_oscillation_derivatives(uniform_times(0, 2, 0.01), std::vector<double>(201, 0.0), m, too_many),
                std::invalid_argument);
 }
+
+// A record that never becomes periodic (a linear drift of 5 % of A per period): no pair of consecutive
+// periods agrees, so the check keeps the last min_periods_kept (2) whole periods and says so.
+TEST(FourierAnalysis, NonPeriodicRecordIsFlagged) {
+  const Truth truth;
+  const auto m = motion_at();
+  const auto t = uniform_times(0.0, 3.0, 0.005);  // 6 periods
+  auto y = signal(t, truth, m);
+  const double amplitude = std::hypot(true_cls(truth, m), true_clc(truth, m));
+  for (std::size_t i = 0; i < t.size(); ++i) y[i] += 0.05 * amplitude * t[i] * m.frequency;
+  const wid::TransientRemoval tr = wid::find_transient(t, y, m.frequency, 1);
+  EXPECT_FALSE(tr.periodic);
+  EXPECT_EQ(tr.periods_dropped, 4);
+  ASSERT_EQ(tr.period_mismatch.size(), 5u);
+  for (double v : tr.period_mismatch) EXPECT_NEAR(v, 0.05, 0.005);  // the drift of the mean per period
+}
+
+// White residuals: the Newey-West std agrees with the white one within its own sampling scatter
+// (relative ~ sqrt(L / n) = sqrt(100 / 20000) = 7 % for the variance, 3.5 % for the std; 15 % is 4 sigma).
+TEST(FourierAnalysis, NeweyWestAgreesWithWhiteOnWhiteNoise) {
+  const Truth truth;
+  const auto m = motion_at();
+  const auto t = uniform_times(0.0, 100.0, 0.005);
+  auto y = signal(t, truth, m);
+  std::mt19937_64 rng(99);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  for (double& v : y) v += noise(rng);
+  const wid::HarmonicFit fit = wid::fit_harmonics(t, y, m.frequency);
+  for (int i = 0; i < 3; ++i) {
+    const double ratio = std::sqrt(fit.covariance(i, i) / fit.white_covariance(i, i));
+    EXPECT_GT(ratio, 0.85) << i;
+    EXPECT_LT(ratio, 1.15) << i;
+  }
+  // And the white std is the textbook sigma sqrt(2 / n) for a sinusoid coefficient (sigma = 1e-3), 5 %.
+  EXPECT_NEAR(std::sqrt(fit.white_covariance(1, 1)), 1e-3 * std::sqrt(2.0 / t.size()), 0.05 * 1e-3 * std::sqrt(2.0 / t.size()));
+}
