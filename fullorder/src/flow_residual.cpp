@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "wingrock/fullorder/block_sparse_matrix.hpp"
+
 namespace wingrock::fullorder {
 
 std::string SpatialOptions::validate() const {
@@ -14,9 +16,31 @@ std::string SpatialOptions::validate() const {
   return flux_options.validate();
 }
 
+namespace {
+
+std::vector<bool> symmetry_faces(const Mesh& mesh, const std::vector<PatchBoundary>& boundaries) {
+  std::vector<bool> use(static_cast<std::size_t>(mesh.num_faces() - mesh.num_interior_faces()), false);
+  for (const PatchBoundary& b : boundaries) {
+    if (b.kind != BoundaryKind::symmetry) continue;
+    const auto& patches = mesh.patches();
+    for (const BoundaryPatch& p : patches)
+      if (p.name == b.patch)
+        for (Index f = p.first_face; f < p.first_face + p.num_faces; ++f)
+          use[static_cast<std::size_t>(f - mesh.num_interior_faces())] = true;
+  }
+  return use;
+}
+
+}  // namespace
+
 FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& free_stream,
                            std::vector<PatchBoundary> boundaries, const SpatialOptions& options)
-    : mesh_(mesh), gas_(gas), free_stream_(free_stream), options_(options), gradients_(mesh) {
+    : mesh_(mesh),
+      gas_(gas),
+      free_stream_(free_stream),
+      options_(options),
+      gradients_(mesh, options.gradient_stencil),
+      interior_gradients_(mesh, options.gradient_stencil, symmetry_faces(mesh, boundaries)) {
   if (const std::string problem = options.validate(); !problem.empty())
     throw std::invalid_argument("spatial options: " + problem);
   flux_ = make_convective_flux(options.flux, options.flux_options, gas.gamma);
@@ -77,6 +101,12 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
   face_flux_.resize(static_cast<std::size_t>(nf));
 }
 
+void FlowResidual::set_farfield_states(std::vector<FlowVector> outside) {
+  if (!outside.empty() && outside.size() != boundary_face_.size())
+    throw std::invalid_argument("set_farfield_states: one state per boundary face expected");
+  farfield_outside_ = std::move(outside);
+}
+
 void FlowResidual::set_face_normal_speeds(std::vector<double> vn) {
   if (vn.size() != vn_.size()) throw std::invalid_argument("set_face_normal_speeds: one value per face expected");
   vn_ = std::move(vn);
@@ -100,6 +130,9 @@ bool physical(const FlowVector& w) { return w[0] > 0.0 && w[4] > 0.0 && std::isf
 }  // namespace
 
 void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<FlowVector> residual) {
+  auto outside = [this](std::size_t b) -> const FlowVector& {
+    return farfield_outside_.empty() ? free_stream_ : farfield_outside_[b];
+  };
   const Index nc = mesh_.num_cells(), nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
   const double gamma = gas_.gamma;
   for (Index c = 0; c < nc; ++c) {
@@ -115,17 +148,33 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
   for (Index f = ni; f < nf; ++f) {
     const auto b = static_cast<std::size_t>(f - ni);
     boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])],
-                                       w_[static_cast<std::size_t>(mesh_.face_owner(f))], free_stream_,
+                                       w_[static_cast<std::size_t>(mesh_.face_owner(f))], outside(b),
                                        unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma)
                             .face;
   }
   const bool second = options_.order == 2;
+  const auto centres = mesh_.cell_centroids();
+  const auto face_centres = mesh_.face_centroids();
   if (second) {
+    // Boundary face states from the cell-centre states are O(h) off, which would make the gradients of
+    // boundary cells O(1) wrong; the face states come instead from the interior state extrapolated with
+    // gradients of the interior stencil (plus symmetry planes, where the face state is exact to O(h^2)).
+    interior_gradients_.compute(mesh_, w_, boundary_face_, grad_);
+    for (Index f = ni; f < nf; ++f) {
+      const auto b = static_cast<std::size_t>(f - ni);
+      const auto o = static_cast<std::size_t>(mesh_.face_owner(f));
+      const Vec3& xf = face_centres[static_cast<std::size_t>(f)];
+      FlowVector wf = w_[o];
+      for (int k = 0; k < kFlowVariables; ++k)
+        for (int d = 0; d < 3; ++d) wf[k] += grad_[o][k][d] * (xf[d] - centres[o][d]);
+      if (!physical(wf)) continue;
+      boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wf, outside(b),
+                                         unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma)
+                              .face;
+    }
     gradients_.compute(mesh_, w_, boundary_face_, grad_);
     if (options_.limiter) limiter_.compute(mesh_, w_, boundary_face_, grad_, psi_);
   }
-  const auto centres = mesh_.cell_centroids();
-  const auto face_centres = mesh_.face_centroids();
   auto reconstruct = [&](Index cell, Index face) {
     const auto c = static_cast<std::size_t>(cell);
     if (!second) return w_[c];
@@ -147,7 +196,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
       wr = reconstruct(mesh_.face_neighbour(f), f);
     } else {
       const auto b = static_cast<std::size_t>(f - ni);
-      wr = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, free_stream_, n, vn_[fi],
+      wr = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside(b), n, vn_[fi],
                           gamma)
                .ghost;
     }
@@ -189,6 +238,68 @@ void FlowResidual::spectral_radii(std::span<double> out) const {
       out[static_cast<std::size_t>(nb)] += r;
     } else {
       out[static_cast<std::size_t>(o)] += radius(w_[static_cast<std::size_t>(o)]) * face_area_[fi];
+    }
+  }
+}
+
+// Forward differences of the first-order numerical flux (the scheme's own flux and boundary conditions,
+// so the dissipation of the operator matches the residual's; cheaper to keep right than an analytic Roe
+// Jacobian), step 1e-7 of the free-stream magnitude of each conservative variable.
+void FlowResidual::add_jacobian(BlockSparseMatrix& jacobian) const {
+  auto outside = [this](std::size_t b) -> const FlowVector& {
+    return farfield_outside_.empty() ? free_stream_ : farfield_outside_[b];
+  };
+  const Index nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
+  const double gamma = gas_.gamma;
+  constexpr int kB = kFlowVariables;
+  const FlowVector u_inf = conservative_from_primitive(free_stream_, gamma);
+  const double speed_inf = std::sqrt(free_stream_[1] * free_stream_[1] + free_stream_[2] * free_stream_[2] +
+                                     free_stream_[3] * free_stream_[3]);
+  const double momentum_scale = free_stream_[0] * std::max(speed_inf, sound_speed(free_stream_, gamma));
+  const FlowVector scale{u_inf[0], momentum_scale, momentum_scale, momentum_scale, u_inf[4]};
+
+  auto face_flux = [&](Index f, const FlowVector& wl, const FlowVector* wr) {
+    const auto fi = static_cast<std::size_t>(f);
+    if (wr) return flux_->flux(wl, *wr, unit_normal_[fi], vn_[fi]);
+    const auto b = static_cast<std::size_t>(f - ni);
+    const FlowVector ghost = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside(b),
+                                            unit_normal_[fi], vn_[fi], gamma)
+                                 .ghost;
+    return flux_->flux(wl, ghost, unit_normal_[fi], vn_[fi]);
+  };
+  // Column k of dF/dU_side by a forward difference in the conservative variable k of that side.
+  auto derivative = [&](Index f, const FlowVector& wl, const FlowVector* wr, bool perturb_left, const FlowVector& f0) {
+    FlowBlock d{};
+    const FlowVector& w = perturb_left ? wl : *wr;
+    const FlowVector u = conservative_from_primitive(w, gamma);
+    for (int k = 0; k < kB; ++k) {
+      FlowVector up = u;
+      const double h = 1e-7 * std::max(std::abs(u[k]), scale[k]);
+      up[k] += h;
+      const FlowVector wp = primitive_from_conservative(up, gamma);
+      const FlowVector fp = perturb_left ? face_flux(f, wp, wr) : face_flux(f, wl, &wp);
+      for (int r = 0; r < kB; ++r) d[static_cast<std::size_t>(r * kB + k)] = (fp[r] - f0[r]) / h;
+    }
+    return d;
+  };
+
+  for (Index f = 0; f < nf; ++f) {
+    const double area = face_area_[static_cast<std::size_t>(f)];
+    const Index o = mesh_.face_owner(f);
+    const FlowVector& wl = w_[static_cast<std::size_t>(o)];
+    if (f < ni) {
+      const Index nb = mesh_.face_neighbour(f);
+      const FlowVector& wr = w_[static_cast<std::size_t>(nb)];
+      const FlowVector f0 = face_flux(f, wl, &wr);
+      const FlowBlock al = derivative(f, wl, &wr, true, f0);
+      const FlowBlock ar = derivative(f, wl, &wr, false, f0);
+      jacobian.add(jacobian.diagonal(o), al, area);
+      jacobian.add(jacobian.find(o, nb), ar, area);
+      jacobian.add(jacobian.find(nb, o), al, -area);
+      jacobian.add(jacobian.diagonal(nb), ar, -area);
+    } else {
+      const FlowVector f0 = face_flux(f, wl, nullptr);
+      jacobian.add(jacobian.diagonal(o), derivative(f, wl, nullptr, true, f0), area);
     }
   }
 }

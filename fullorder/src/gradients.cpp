@@ -15,79 +15,127 @@ double weight_of(const Vec3& dx) { return 1.0 / (dx[0] * dx[0] + dx[1] * dx[1] +
 
 }  // namespace
 
-LeastSquaresGradients::LeastSquaresGradients(const Mesh& mesh) {
+LeastSquaresGradients::LeastSquaresGradients(const Mesh& mesh, GradientStencil stencil,
+                                             const std::vector<bool>& use_boundary_face) {
   const Index nc = mesh.num_cells(), nf = mesh.num_faces(), ni = mesh.num_interior_faces();
+  const std::size_t nb = static_cast<std::size_t>(nf - ni);
+  if (!use_boundary_face.empty() && use_boundary_face.size() != nb)
+    throw MeshError("least-squares gradient: one flag per boundary face expected");
   const auto centres = mesh.cell_centroids();
   const auto faces = mesh.face_centroids();
-  std::vector<Eigen::Matrix3d> normal(static_cast<std::size_t>(nc), Eigen::Matrix3d::Zero());
-  auto add = [&](Index cell, const Vec3& dx) {
-    const Eigen::Vector3d d(dx[0], dx[1], dx[2]);
-    normal[static_cast<std::size_t>(cell)] += weight_of(dx) * d * d.transpose();
-  };
-  for (Index f = 0; f < nf; ++f) {
-    const Index o = mesh.face_owner(f);
-    if (f < ni) {
-      const Index n = mesh.face_neighbour(f);
-      const Vec3 dx = difference(centres[static_cast<std::size_t>(n)], centres[static_cast<std::size_t>(o)]);
-      add(o, dx);
-      add(n, Vec3{-dx[0], -dx[1], -dx[2]});
-    } else {
-      add(o, difference(faces[static_cast<std::size_t>(f)], centres[static_cast<std::size_t>(o)]));
+
+  // Neighbour lists.
+  std::vector<std::vector<Index>> lists(static_cast<std::size_t>(nc));
+  if (stencil == GradientStencil::face) {
+    for (Index f = 0; f < ni; ++f) {
+      lists[static_cast<std::size_t>(mesh.face_owner(f))].push_back(mesh.face_neighbour(f));
+      lists[static_cast<std::size_t>(mesh.face_neighbour(f))].push_back(mesh.face_owner(f));
+    }
+  } else {
+    std::vector<std::vector<Index>> node_cells(static_cast<std::size_t>(mesh.num_nodes()));
+    for (Index c = 0; c < nc; ++c)
+      for (Index n : mesh.cell_nodes(c)) node_cells[static_cast<std::size_t>(n)].push_back(c);
+    for (Index c = 0; c < nc; ++c) {
+      std::vector<Index>& l = lists[static_cast<std::size_t>(c)];
+      for (Index n : mesh.cell_nodes(c))
+        for (Index other : node_cells[static_cast<std::size_t>(n)])
+          if (other != c) l.push_back(other);
+      std::sort(l.begin(), l.end());
+      l.erase(std::unique(l.begin(), l.end()), l.end());
     }
   }
-  std::vector<Eigen::Matrix3d> inverse(static_cast<std::size_t>(nc));
+  cell_boundary_offsets_.assign(static_cast<std::size_t>(nc) + 1, 0);
+  for (Index f = ni; f < nf; ++f) ++cell_boundary_offsets_[static_cast<std::size_t>(mesh.face_owner(f)) + 1];
+  for (std::size_t c = 0; c < static_cast<std::size_t>(nc); ++c) cell_boundary_offsets_[c + 1] += cell_boundary_offsets_[c];
+  cell_boundary_faces_.resize(nb);
+  {
+    std::vector<Index> fill(cell_boundary_offsets_.begin(), cell_boundary_offsets_.end() - 1);
+    for (Index f = ni; f < nf; ++f)
+      cell_boundary_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_owner(f))]++)] = f - ni;
+  }
+
+  offsets_.assign(1, 0);
+  boundary_weight_.assign(nb, Vec3{0.0, 0.0, 0.0});
   for (Index c = 0; c < nc; ++c) {
-    const Eigen::FullPivLU<Eigen::Matrix3d> lu(normal[static_cast<std::size_t>(c)]);
+    const auto ci = static_cast<std::size_t>(c);
+    const std::vector<Index>& l = lists[ci];
+    std::vector<Index> bfaces(cell_boundary_faces_.begin() + cell_boundary_offsets_[ci],
+                              cell_boundary_faces_.begin() + cell_boundary_offsets_[ci + 1]);
+    auto normal_matrix = [&](bool all_boundary) {
+      Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+      for (Index j : l) {
+        const Vec3 dx = difference(centres[static_cast<std::size_t>(j)], centres[ci]);
+        const Eigen::Vector3d d(dx[0], dx[1], dx[2]);
+        m += weight_of(dx) * d * d.transpose();
+      }
+      for (Index b : bfaces) {
+        if (!all_boundary && !use_boundary_face.empty() && !use_boundary_face[static_cast<std::size_t>(b)]) continue;
+        const Vec3 dx = difference(faces[static_cast<std::size_t>(b + ni)], centres[ci]);
+        const Eigen::Vector3d d(dx[0], dx[1], dx[2]);
+        m += weight_of(dx) * d * d.transpose();
+      }
+      return m;
+    };
+    bool all_boundary = use_boundary_face.empty();
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(normal_matrix(all_boundary));
+    if (lu.rank() < 3 && !all_boundary) {
+      all_boundary = true;
+      lu.compute(normal_matrix(true));
+    }
     if (lu.rank() < 3)
       throw MeshError("least-squares gradient: cell " + std::to_string(c) +
                       " has too few independent neighbours (normal matrix of rank " + std::to_string(lu.rank()) + ")");
-    inverse[static_cast<std::size_t>(c)] = lu.inverse();
-  }
-  owner_weight_.resize(static_cast<std::size_t>(nf));
-  neighbour_weight_.resize(static_cast<std::size_t>(ni));
-  auto weight = [&](Index cell, const Vec3& dx) {
-    const Eigen::Vector3d g = inverse[static_cast<std::size_t>(cell)] * (weight_of(dx) * Eigen::Vector3d(dx[0], dx[1], dx[2]));
-    return Vec3{g[0], g[1], g[2]};
-  };
-  for (Index f = 0; f < nf; ++f) {
-    const Index o = mesh.face_owner(f);
-    if (f < ni) {
-      const Index n = mesh.face_neighbour(f);
-      const Vec3 dx = difference(centres[static_cast<std::size_t>(n)], centres[static_cast<std::size_t>(o)]);
-      owner_weight_[static_cast<std::size_t>(f)] = weight(o, dx);
-      neighbour_weight_[static_cast<std::size_t>(f)] = weight(n, Vec3{-dx[0], -dx[1], -dx[2]});
-    } else {
-      owner_weight_[static_cast<std::size_t>(f)] =
-          weight(o, difference(faces[static_cast<std::size_t>(f)], centres[static_cast<std::size_t>(o)]));
+    const Eigen::Matrix3d inverse = lu.inverse();
+    auto weight = [&](const Vec3& dx) {
+      const Eigen::Vector3d g = inverse * (weight_of(dx) * Eigen::Vector3d(dx[0], dx[1], dx[2]));
+      return Vec3{g[0], g[1], g[2]};
+    };
+    for (Index j : l) {
+      neighbours_.push_back(j);
+      weights_.push_back(weight(difference(centres[static_cast<std::size_t>(j)], centres[ci])));
+    }
+    offsets_.push_back(static_cast<Index>(neighbours_.size()));
+    for (Index b : bfaces) {
+      if (!all_boundary && !use_boundary_face.empty() && !use_boundary_face[static_cast<std::size_t>(b)]) continue;
+      boundary_weight_[static_cast<std::size_t>(b)] = weight(difference(faces[static_cast<std::size_t>(b + ni)], centres[ci]));
     }
   }
 }
 
+std::span<const Index> LeastSquaresGradients::neighbours(Index cell) const {
+  const auto c = static_cast<std::size_t>(cell);
+  return {neighbours_.data() + offsets_[c], static_cast<std::size_t>(offsets_[c + 1] - offsets_[c])};
+}
+
+std::span<const Vec3> LeastSquaresGradients::weights(Index cell) const {
+  const auto c = static_cast<std::size_t>(cell);
+  return {weights_.data() + offsets_[c], static_cast<std::size_t>(offsets_[c + 1] - offsets_[c])};
+}
+
 void LeastSquaresGradients::compute(const Mesh& mesh, std::span<const FlowVector> w,
                                     std::span<const FlowVector> boundary_values, std::span<FlowGradient> out) const {
-  const Index nf = mesh.num_faces(), ni = mesh.num_interior_faces();
-  for (FlowGradient& g : out)
-    for (Vec3& v : g) v = {0.0, 0.0, 0.0};
-  for (Index f = 0; f < nf; ++f) {
-    const auto o = static_cast<std::size_t>(mesh.face_owner(f));
-    const Vec3& wo = owner_weight_[static_cast<std::size_t>(f)];
-    if (f < ni) {
-      const auto n = static_cast<std::size_t>(mesh.face_neighbour(f));
-      const Vec3& wn = neighbour_weight_[static_cast<std::size_t>(f)];
-      for (int k = 0; k < kFlowVariables; ++k) {
-        const double d = w[n][k] - w[o][k];
-        for (int x = 0; x < 3; ++x) {
-          out[o][k][x] += wo[x] * d;
-          out[n][k][x] -= wn[x] * d;
-        }
-      }
-    } else {
-      const FlowVector& b = boundary_values[static_cast<std::size_t>(f - ni)];
-      for (int k = 0; k < kFlowVariables; ++k) {
-        const double d = b[k] - w[o][k];
-        for (int x = 0; x < 3; ++x) out[o][k][x] += wo[x] * d;
+  const Index nc = mesh.num_cells();
+#pragma omp parallel for schedule(static)
+  for (Index c = 0; c < nc; ++c) {
+    const auto ci = static_cast<std::size_t>(c);
+    FlowGradient g{};
+    for (Index k = offsets_[ci]; k < offsets_[ci + 1]; ++k) {
+      const FlowVector& wj = w[static_cast<std::size_t>(neighbours_[static_cast<std::size_t>(k)])];
+      const Vec3& wt = weights_[static_cast<std::size_t>(k)];
+      for (int v = 0; v < kFlowVariables; ++v) {
+        const double d = wj[v] - w[ci][v];
+        for (int x = 0; x < 3; ++x) g[v][x] += wt[x] * d;
       }
     }
+    for (Index k = cell_boundary_offsets_[ci]; k < cell_boundary_offsets_[ci + 1]; ++k) {
+      const auto b = static_cast<std::size_t>(cell_boundary_faces_[static_cast<std::size_t>(k)]);
+      const Vec3& wt = boundary_weight_[b];
+      for (int v = 0; v < kFlowVariables; ++v) {
+        const double d = boundary_values[b][v] - w[ci][v];
+        for (int x = 0; x < 3; ++x) g[v][x] += wt[x] * d;
+      }
+    }
+    out[ci] = g;
   }
 }
 

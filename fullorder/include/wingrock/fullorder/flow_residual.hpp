@@ -2,7 +2,9 @@
 // FlowResidual: the finite-volume residual of the (for now inviscid) flow equations on one mesh,
 //   R_c(U) = sum over the faces of c of  F(W_L, W_R, n_f, vn_f) |S_f|     (out of c),  dU_c/dt = -R_c / V_c,
 // with second-order MUSCL reconstruction of primitive variables (least-squares gradients, Venkatakrishnan
-// limiter) or first order, a convective flux chosen by name, and boundary conditions per patch.
+// limiter) or first order. Boundary cells stay second order: a first gradient pass without the boundary
+// faces (symmetry planes excepted) extrapolates the interior state to each boundary face, the boundary
+// condition turns it into the face state, and the final gradients use those face states; a convective flux chosen by name, and boundary conditions per patch.
 // Face normal speeds vn_f (moving meshes, issue 5) default to zero.
 //
 // Parallel: face fluxes in an OpenMP face loop into a face array, then a race-free gather per cell.
@@ -32,6 +34,7 @@ struct SpatialOptions {
   int order = 2;             // 1 or 2
   bool limiter = true;       // Venkatakrishnan (second order only)
   double limiter_k = 5.0;
+  GradientStencil gradient_stencil = GradientStencil::face;  // vertex: every cell sharing a node
   std::string validate() const;
 };
 
@@ -50,7 +53,15 @@ class FlowResidual {
   // from the primitive states of the last evaluate().
   void spectral_radii(std::span<double> out) const;
 
+  // Adds the Jacobian of the first-order residual, dR1/dU, at the primitive states of the last evaluate()
+  // to `jacobian` (pattern of the mesh): per face the derivatives of the scheme's own numerical flux with
+  // respect to both cell states, boundary conditions included (forward differences).
+  void add_jacobian(class BlockSparseMatrix& jacobian) const;
+
   void set_face_normal_speeds(std::vector<double> vn);  // one per face, m/s along the face normal
+  // A non-uniform far field: the outside state of every far-field face (one per boundary face, in face
+  // order from num_interior_faces(); entries of other patches unused). Empty = the free stream everywhere.
+  void set_farfield_states(std::vector<FlowVector> outside);
 
   const Mesh& mesh() const { return mesh_; }
   const Gas& gas() const { return gas_; }
@@ -67,11 +78,13 @@ class FlowResidual {
   std::vector<PatchBoundary> boundary_of_patch_;  // by patch index
   std::vector<int> patch_of_face_;                // per boundary face
   std::unique_ptr<ConvectiveFlux> flux_;
-  LeastSquaresGradients gradients_;
+  LeastSquaresGradients gradients_;          // every boundary face
+  LeastSquaresGradients interior_gradients_;  // symmetry faces only (first pass)
   VenkatakrishnanLimiter limiter_;
   std::vector<Vec3> unit_normal_;
   std::vector<double> face_area_;
   std::vector<double> vn_;
+  std::vector<FlowVector> farfield_outside_;  // per boundary face, or empty
   std::vector<Index> cell_face_offsets_, cell_faces_;  // CSR: faces of each cell
   // work arrays
   std::vector<FlowVector> w_, boundary_face_, face_flux_, psi_;

@@ -1,13 +1,15 @@
 #pragma once
-// Cell gradients by weighted least squares over the face neighbours (boundary faces contribute their
-// face value at the face centroid), and the Venkatakrishnan limiter.
+// Cell gradients by weighted least squares over a stencil of neighbour cells — the face neighbours, or
+// every cell sharing a node ("vertex" stencil, the robust choice on tetrahedra, whose four face
+// neighbours make poor gradients) — plus the cell's own boundary faces at their centroids.
 //
-// The operator is stored as data — per interior face one weight vector for each side, per boundary face
-// one for the owner — so that grad W_c = sum over faces of weight_{c,f} (W_other - W_c): exact for
-// linear fields on any mesh (the least-squares normal matrix is inverted per cell once, at construction).
+// The operator is stored as data — per cell its neighbours with one weight vector each, per boundary face
+// one weight vector for its owner — so that grad W_c = sum_j weight_{c,j} (W_j - W_c): exact for linear
+// fields on any mesh (the least-squares normal matrix is inverted per cell once, at construction).
 // Weights 1/|dx|^2 (inverse distance squared), the usual choice on stretched RANS meshes.
 
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "wingrock/fullorder/gas.hpp"
@@ -17,24 +19,31 @@ namespace wingrock::fullorder {
 
 using FlowGradient = std::array<Vec3, kFlowVariables>;  // d(variable)/d(x, y, z)
 
+enum class GradientStencil { face, vertex };
+
 class LeastSquaresGradients {
  public:
-  // Throws MeshError naming the cell if a cell's normal matrix is singular (too few independent
-  // neighbours).
-  explicit LeastSquaresGradients(const Mesh& mesh);
+  // `use_boundary_face`: one flag per boundary face (face order from num_interior_faces()), empty = all;
+  // a cell whose stencil without its unflagged boundary faces is rank deficient falls back to all of
+  // them. Throws MeshError naming the cell if a normal matrix is singular even then.
+  explicit LeastSquaresGradients(const Mesh& mesh, GradientStencil stencil = GradientStencil::face,
+                                 const std::vector<bool>& use_boundary_face = {});
 
   // w: one primitive (or any) vector per cell; boundary_values: one per boundary face, in face order from
-  // num_interior_faces(). out: one gradient per cell.
+  // num_interior_faces(). out: one gradient per cell. OpenMP over cells.
   void compute(const Mesh& mesh, std::span<const FlowVector> w, std::span<const FlowVector> boundary_values,
                std::span<FlowGradient> out) const;
 
-  // Weights as data (for tests and dumps): owner and neighbour weight of face f.
-  const Vec3& owner_weight(Index face) const { return owner_weight_[static_cast<std::size_t>(face)]; }
-  const Vec3& neighbour_weight(Index face) const { return neighbour_weight_[static_cast<std::size_t>(face)]; }
+  // The stencil as data (for tests and dumps).
+  std::span<const Index> neighbours(Index cell) const;
+  std::span<const Vec3> weights(Index cell) const;
+  const Vec3& boundary_weight(Index boundary_face) const { return boundary_weight_[static_cast<std::size_t>(boundary_face)]; }
 
  private:
-  std::vector<Vec3> owner_weight_;      // all faces
-  std::vector<Vec3> neighbour_weight_;  // interior faces
+  std::vector<Index> offsets_, neighbours_;
+  std::vector<Vec3> weights_;
+  std::vector<Vec3> boundary_weight_;     // per boundary face (zero when unused)
+  std::vector<Index> cell_boundary_offsets_, cell_boundary_faces_;  // boundary faces (0-based) of each cell
 };
 
 // Venkatakrishnan's limiter (1995) per cell and variable: psi in [0, 1] such that the reconstruction

@@ -1,0 +1,72 @@
+#pragma once
+// PseudoTimeSolver: implicit pseudo-time stepping to a steady state of the flow residual,
+//   (V_c / dtau_c I + dR/dU) dU = -(R(U) - S),   dtau_c = CFL V_c / sum_f (|q| + c)|S|   (local steps),
+// backward Euler solved inexactly by restarted GMRES preconditioned with block ILU(0) of the first-order
+// Jacobian; the Krylov operator is either that first-order Jacobian (defect correction) or the exact
+// Jacobian of the full residual applied matrix-free, dR/dU v ~ (R(U + eps v) - R(U)) / eps (Newton-Krylov:
+// at large CFL, Newton's convergence); the CFL ramps up geometrically while the residual falls. An update that makes a state
+// non-physical (negative density or pressure, NaN) or makes the residual blow up is rejected: the solver
+// returns to the last good state, cuts the CFL and tries again; after max_backoffs cuts in a row it stops
+// with that state and says why. S is an optional source (integrated over each cell), e.g. manufactured
+// solutions; dual time stepping (issue 5) adds its physical-time terms the same way.
+
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wingrock/fullorder/flow_residual.hpp"
+
+namespace wingrock::fullorder {
+
+struct PseudoTimeOptions {
+  double cfl_start = 5.0;
+  double cfl_max = 1.0e4;
+  double cfl_growth = 1.5;          // per accepted iteration with a falling residual
+  double cfl_backoff = 0.2;         // CFL factor after a rejected update
+  int max_backoffs = 8;             // rejected updates in a row before stopping
+  int max_iterations = 1000;
+  double residual_drop_orders = 8.0;  // convergence: log10(|R|_0 / |R|) reached (density residual)
+  int gmres_restart = 30;
+  int gmres_max_iterations = 30;
+  double gmres_tolerance = 1e-2;    // relative (preconditioned) residual of each linear solve
+  std::string krylov_operator = "matrix_free";  // "matrix_free" (Newton-Krylov) | "first_order"
+  std::string validate() const;     // empty when valid
+};
+
+struct IterationReport {
+  int iteration = 0;
+  double residual = 0.0;     // L2 norm of the density residual, kg/s
+  double drop_orders = 0.0;  // log10(first / current)
+  double cfl = 0.0;
+  int linear_iterations = 0;
+  bool rejected = false;     // this update was rejected and the CFL cut
+};
+
+struct PseudoTimeResult {
+  bool converged = false;
+  std::string stop_reason;   // "converged", "max_iterations", "diverged: ...", "stopped by caller"
+  int iterations = 0;
+  double drop_orders = 0.0;
+  std::vector<IterationReport> history;
+};
+
+class PseudoTimeSolver {
+ public:
+  // `residual` must outlive the solver.
+  PseudoTimeSolver(FlowResidual& residual, const PseudoTimeOptions& options);
+
+  void set_source(std::vector<FlowVector> integrated_source);  // one per cell; empty = none
+
+  // Iterates from u (conservative per cell) in place; on a stop without convergence u holds the last good
+  // state. `progress` is called after every iteration; returning false stops the run.
+  PseudoTimeResult solve(std::vector<FlowVector>& u,
+                         const std::function<bool(const IterationReport&)>& progress = {});
+
+ private:
+  FlowResidual& residual_;
+  PseudoTimeOptions options_;
+  std::vector<FlowVector> source_;
+};
+
+}  // namespace wingrock::fullorder

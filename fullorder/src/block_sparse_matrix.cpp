@@ -1,0 +1,130 @@
+#include "wingrock/fullorder/block_sparse_matrix.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace wingrock::fullorder {
+
+namespace {
+
+constexpr int kB = kFlowVariables;
+using Block = Eigen::Matrix<double, kB, kB, Eigen::RowMajor>;
+using BlockMap = Eigen::Map<Block>;
+using ConstBlockMap = Eigen::Map<const Block>;
+using VecMap = Eigen::Map<Eigen::Matrix<double, kB, 1>>;
+using ConstVecMap = Eigen::Map<const Eigen::Matrix<double, kB, 1>>;
+
+}  // namespace
+
+BlockSparseMatrix::BlockSparseMatrix(const Mesh& mesh) {
+  const Index nc = mesh.num_cells(), ni = mesh.num_interior_faces();
+  std::vector<std::vector<Index>> rows(static_cast<std::size_t>(nc));
+  for (Index c = 0; c < nc; ++c) rows[static_cast<std::size_t>(c)].push_back(c);
+  for (Index f = 0; f < ni; ++f) {
+    rows[static_cast<std::size_t>(mesh.face_owner(f))].push_back(mesh.face_neighbour(f));
+    rows[static_cast<std::size_t>(mesh.face_neighbour(f))].push_back(mesh.face_owner(f));
+  }
+  row_offsets_.push_back(0);
+  for (Index c = 0; c < nc; ++c) {
+    std::vector<Index>& r = rows[static_cast<std::size_t>(c)];
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+    for (Index col : r) {
+      if (col == c) diagonal_.push_back(static_cast<Index>(columns_.size()));
+      columns_.push_back(col);
+    }
+    row_offsets_.push_back(static_cast<Index>(columns_.size()));
+  }
+  values_.assign(columns_.size(), FlowBlock{});
+}
+
+void BlockSparseMatrix::set_zero() { std::fill(values_.begin(), values_.end(), FlowBlock{}); }
+
+Index BlockSparseMatrix::find(Index row, Index col) const {
+  const auto begin = columns_.begin() + row_offsets_[static_cast<std::size_t>(row)];
+  const auto end = columns_.begin() + row_offsets_[static_cast<std::size_t>(row) + 1];
+  const auto it = std::lower_bound(begin, end, col);
+  return it != end && *it == col ? static_cast<Index>(it - columns_.begin()) : -1;
+}
+
+void BlockSparseMatrix::add(Index position, const FlowBlock& b, double s) {
+  FlowBlock& v = values_[static_cast<std::size_t>(position)];
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] += s * b[k];
+}
+
+void BlockSparseMatrix::add_to_diagonal(Index row, double value) {
+  FlowBlock& v = values_[static_cast<std::size_t>(diagonal_[static_cast<std::size_t>(row)])];
+  for (int k = 0; k < kB; ++k) v[static_cast<std::size_t>(k * kB + k)] += value;
+}
+
+void BlockSparseMatrix::multiply(std::span<const double> x, std::span<double> y) const {
+  const Index n = block_rows();
+#pragma omp parallel for schedule(static)
+  for (Index r = 0; r < n; ++r) {
+    Eigen::Matrix<double, kB, 1> acc = Eigen::Matrix<double, kB, 1>::Zero();
+    for (Index k = row_offsets_[static_cast<std::size_t>(r)]; k < row_offsets_[static_cast<std::size_t>(r) + 1]; ++k)
+      acc += ConstBlockMap(values_[static_cast<std::size_t>(k)].data()) *
+             ConstVecMap(x.data() + kB * columns_[static_cast<std::size_t>(k)]);
+    VecMap(y.data() + kB * r) = acc;
+  }
+}
+
+// ILU(0) in the IKJ order restricted to the pattern (Saad, Iterative Methods, alg. 10.4), by blocks.
+void BlockIlu0::factorize(const BlockSparseMatrix& a) {
+  pattern_ = &a;
+  const Index n = a.block_rows();
+  const auto offsets = a.row_offsets();
+  const auto columns = a.columns();
+  lu_.resize(columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) lu_[k] = a.block(static_cast<Index>(k));
+  inverse_.resize(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) {
+    const Index row_begin = offsets[static_cast<std::size_t>(i)], row_end = offsets[static_cast<std::size_t>(i) + 1];
+    for (Index kk = row_begin; kk < row_end; ++kk) {
+      const Index k = columns[static_cast<std::size_t>(kk)];
+      if (k >= i) break;
+      BlockMap lik(lu_[static_cast<std::size_t>(kk)].data());
+      lik = (lik * ConstBlockMap(inverse_[static_cast<std::size_t>(k)].data())).eval();
+      // a_ij -= l_ik u_kj for j > k in both rows
+      Index jj = kk + 1;
+      for (Index kj = a.diagonal(k) + 1; kj < offsets[static_cast<std::size_t>(k) + 1]; ++kj) {
+        const Index j = columns[static_cast<std::size_t>(kj)];
+        while (jj < row_end && columns[static_cast<std::size_t>(jj)] < j) ++jj;
+        if (jj < row_end && columns[static_cast<std::size_t>(jj)] == j)
+          BlockMap(lu_[static_cast<std::size_t>(jj)].data()) -= lik * ConstBlockMap(lu_[static_cast<std::size_t>(kj)].data());
+      }
+    }
+    const Eigen::PartialPivLU<Block> pivot(ConstBlockMap(lu_[static_cast<std::size_t>(a.diagonal(i))].data()));
+    const double det = pivot.determinant();
+    if (!(std::abs(det) > 0.0) || !std::isfinite(det))
+      throw std::domain_error("block ILU(0): singular pivot block in row " + std::to_string(i));
+    BlockMap(inverse_[static_cast<std::size_t>(i)].data()) = pivot.inverse();
+  }
+}
+
+void BlockIlu0::solve(std::span<const double> b, std::span<double> x) const {
+  const BlockSparseMatrix& a = *pattern_;
+  const Index n = a.block_rows();
+  const auto offsets = a.row_offsets();
+  const auto columns = a.columns();
+  // L y = b (unit lower), then U x = y.
+  for (Index i = 0; i < n; ++i) {
+    Eigen::Matrix<double, kB, 1> acc = ConstVecMap(b.data() + kB * i);
+    for (Index kk = offsets[static_cast<std::size_t>(i)]; kk < a.diagonal(i); ++kk)
+      acc -= ConstBlockMap(lu_[static_cast<std::size_t>(kk)].data()) *
+             ConstVecMap(x.data() + kB * columns[static_cast<std::size_t>(kk)]);
+    VecMap(x.data() + kB * i) = acc;
+  }
+  for (Index i = n - 1; i >= 0; --i) {
+    Eigen::Matrix<double, kB, 1> acc = ConstVecMap(x.data() + kB * i);
+    for (Index kk = a.diagonal(i) + 1; kk < offsets[static_cast<std::size_t>(i) + 1]; ++kk)
+      acc -= ConstBlockMap(lu_[static_cast<std::size_t>(kk)].data()) *
+             ConstVecMap(x.data() + kB * columns[static_cast<std::size_t>(kk)]);
+    VecMap(x.data() + kB * i) = ConstBlockMap(inverse_[static_cast<std::size_t>(i)].data()) * acc;
+  }
+}
+
+}  // namespace wingrock::fullorder

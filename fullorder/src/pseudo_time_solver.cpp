@@ -1,0 +1,186 @@
+#include "wingrock/fullorder/pseudo_time_solver.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "krylov.hpp"
+#include "wingrock/fullorder/block_sparse_matrix.hpp"
+
+namespace wingrock::fullorder {
+
+std::string PseudoTimeOptions::validate() const {
+  if (!(cfl_start > 0.0)) return "cfl_start must be > 0";
+  if (!(cfl_max >= cfl_start)) return "cfl_max must be >= cfl_start";
+  if (!(cfl_growth >= 1.0)) return "cfl_growth must be >= 1";
+  if (!(cfl_backoff > 0.0 && cfl_backoff < 1.0)) return "cfl_backoff must be in (0, 1)";
+  if (max_backoffs < 1) return "max_backoffs must be >= 1";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(residual_drop_orders > 0.0)) return "residual_drop_orders must be > 0";
+  if (gmres_restart < 1 || gmres_max_iterations < 1) return "gmres_restart and gmres_max_iterations must be >= 1";
+  if (!(gmres_tolerance > 0.0 && gmres_tolerance < 1.0)) return "gmres_tolerance must be in (0, 1)";
+  if (krylov_operator != "matrix_free" && krylov_operator != "first_order")
+    return "krylov_operator must be \"matrix_free\" or \"first_order\"";
+  return {};
+}
+
+PseudoTimeSolver::PseudoTimeSolver(FlowResidual& residual, const PseudoTimeOptions& options)
+    : residual_(residual), options_(options) {
+  if (const std::string problem = options.validate(); !problem.empty())
+    throw std::invalid_argument("pseudo-time options: " + problem);
+}
+
+void PseudoTimeSolver::set_source(std::vector<FlowVector> integrated_source) {
+  if (!integrated_source.empty() &&
+      integrated_source.size() != static_cast<std::size_t>(residual_.mesh().num_cells()))
+    throw std::invalid_argument("set_source: one source vector per cell expected");
+  source_ = std::move(integrated_source);
+}
+
+namespace {
+
+double density_norm(std::span<const FlowVector> r) {
+  double sum = 0.0;
+  for (const FlowVector& v : r) sum += v[0] * v[0];
+  return std::sqrt(sum);
+}
+
+}  // namespace
+
+PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
+                                         const std::function<bool(const IterationReport&)>& progress) {
+  const Mesh& mesh = residual_.mesh();
+  const Index nc = mesh.num_cells();
+  const auto volumes = mesh.cell_volumes();
+  std::vector<FlowVector> r(u.size()), good = u;
+  std::vector<double> radii(u.size());
+  BlockSparseMatrix jacobian(mesh);
+  BlockIlu0 ilu;
+  const Eigen::Index n = static_cast<Eigen::Index>(nc) * kFlowVariables;
+  Eigen::VectorXd rhs(n), du(n);
+
+  auto evaluate = [&](std::span<const FlowVector> state) {
+    residual_.evaluate(state, r);
+    if (!source_.empty())
+      for (std::size_t c = 0; c < r.size(); ++c)
+        for (int k = 0; k < kFlowVariables; ++k) r[c][k] -= source_[c][k];
+    return density_norm(r);
+  };
+
+  PseudoTimeResult result;
+  double first = evaluate(u);
+  if (!std::isfinite(first)) throw std::domain_error("pseudo-time solver: the initial residual is not finite");
+  double current = first;
+  double cfl = options_.cfl_start;
+  int backoffs = 0;
+  if (first == 0.0) {
+    result.converged = true;
+    result.stop_reason = "converged";
+    return result;
+  }
+  for (int it = 1; it <= options_.max_iterations; ++it) {
+    residual_.spectral_radii(radii);
+    jacobian.set_zero();
+    residual_.add_jacobian(jacobian);
+    for (Index c = 0; c < nc; ++c) jacobian.add_to_diagonal(c, radii[static_cast<std::size_t>(c)] / cfl);
+    for (Index c = 0; c < nc; ++c)
+      for (int k = 0; k < kFlowVariables; ++k) rhs[c * kFlowVariables + k] = -r[static_cast<std::size_t>(c)][k];
+    ilu.factorize(jacobian);
+    const bool matrix_free = options_.krylov_operator == "matrix_free";
+    std::vector<FlowVector> base_r;
+    double u_norm = 0.0;
+    if (matrix_free) {
+      base_r = r;  // R(U) - S: the source cancels in the difference, so add it back
+      if (!source_.empty())
+        for (std::size_t c = 0; c < base_r.size(); ++c)
+          for (int k = 0; k < kFlowVariables; ++k) base_r[c][k] += source_[c][k];
+      for (const FlowVector& v : u)
+        for (double x : v) u_norm += x * x;
+      u_norm = std::sqrt(u_norm);
+    }
+    std::vector<FlowVector> up(u.size()), rp(u.size());
+    detail::BlockOperator op(n, [&](std::span<const double> x, std::span<double> y) {
+      if (!matrix_free) {
+        jacobian.multiply(x, y);
+        return;
+      }
+      // (V/dtau) x + (R(U + eps x) - R(U)) / eps, eps = sqrt(machine eps) (1 + |U|) / |x|
+      double x_norm = 0.0;
+      for (double v : x) x_norm += v * v;
+      x_norm = std::sqrt(x_norm);
+      if (x_norm == 0.0) {
+        std::fill(y.begin(), y.end(), 0.0);
+        return;
+      }
+      const double eps = 1.4901161193847656e-08 * (1.0 + u_norm) / x_norm;
+      for (std::size_t c = 0; c < u.size(); ++c)
+        for (int k = 0; k < kFlowVariables; ++k) up[c][k] = u[c][k] + eps * x[c * kFlowVariables + k];
+      residual_.evaluate(up, rp);
+      for (std::size_t c = 0; c < u.size(); ++c)
+        for (int k = 0; k < kFlowVariables; ++k)
+          y[c * kFlowVariables + k] = (rp[c][k] - base_r[c][k]) / eps +
+                                      radii[c] / cfl * x[c * kFlowVariables + k];
+    });
+    Eigen::GMRES<detail::BlockOperator, detail::BlockIluPreconditioner> gmres;
+    gmres.set_restart(options_.gmres_restart);
+    gmres.setMaxIterations(options_.gmres_max_iterations);
+    gmres.setTolerance(options_.gmres_tolerance);
+    gmres.compute(op);
+    gmres.preconditioner().set(&ilu);
+    du.setZero();
+    du = gmres.solveWithGuess(rhs, du);
+
+    IterationReport report;
+    report.iteration = it;
+    report.cfl = cfl;
+    report.linear_iterations = static_cast<int>(gmres.iterations());
+    bool accepted = du.allFinite();
+    if (accepted) {
+      for (Index c = 0; c < nc; ++c)
+        for (int k = 0; k < kFlowVariables; ++k) u[static_cast<std::size_t>(c)][k] += du[c * kFlowVariables + k];
+      try {
+        const double next = evaluate(u);
+        accepted = std::isfinite(next) && next < 1e3 * std::max(current, first);
+        if (accepted) {
+          cfl = next < current ? std::min(cfl * options_.cfl_growth, options_.cfl_max) : cfl;
+          current = next;
+        }
+      } catch (const std::domain_error&) {
+        accepted = false;
+      }
+    }
+    if (accepted) {
+      good = u;
+      backoffs = 0;
+    } else {
+      u = good;
+      evaluate(u);
+      cfl = std::max(cfl * options_.cfl_backoff, 1e-3);
+      report.rejected = true;
+      ++backoffs;
+    }
+    (void)volumes;
+    report.residual = current;
+    report.drop_orders = std::log10(first / current);
+    result.history.push_back(report);
+    result.iterations = it;
+    result.drop_orders = report.drop_orders;
+    if (progress && !progress(report)) {
+      result.stop_reason = "stopped by caller";
+      return result;
+    }
+    if (backoffs >= options_.max_backoffs) {
+      result.stop_reason = "diverged: " + std::to_string(backoffs) +
+                           " rejected updates in a row; the last good state is kept";
+      return result;
+    }
+    if (report.drop_orders >= options_.residual_drop_orders) {
+      result.converged = true;
+      result.stop_reason = "converged";
+      return result;
+    }
+  }
+  result.stop_reason = "max_iterations";
+  return result;
+}
+
+}  // namespace wingrock::fullorder

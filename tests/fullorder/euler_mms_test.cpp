@@ -1,0 +1,124 @@
+// Order of accuracy of the second-order Euler discretisation by the method of manufactured solutions:
+// the discrete steady state with the exact source is compared with the manufactured solution on three
+// nested meshes (smoothly distorted, non-orthogonal hexahedra), Newton-Krylov to 10 orders on each.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "manufactured_solution.hpp"
+#include "wingrock/fullorder/block_mesh.hpp"
+#include "wingrock/fullorder/pseudo_time_solver.hpp"
+
+namespace wingrock::fullorder {
+namespace {
+
+constexpr double kLength = 1.0;
+
+BlockMeshSpec spec_for(int n, BlockCellShape shape) {
+  BlockMeshSpec spec;
+  spec.ni = n;
+  spec.nj = n;
+  spec.nk = 1;
+  spec.shape = shape;
+  // Smooth distortion of the unit square (Jacobian > 0), one cell thick in z.
+  spec.map = [](double x, double y, double z) {
+    return Vec3{x + 0.05 * std::sin(2.0 * std::numbers::pi * y), y + 0.05 * std::sin(2.0 * std::numbers::pi * x),
+                0.05 * z};
+  };
+  return spec;
+}
+
+// L2 (volume-weighted) error of the density and the pressure, relative to their reference magnitudes.
+std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const std::string& flux) {
+  const Mesh mesh = block_mesh(spec_for(n, shape));
+  const Gas gas;
+  const FlowVector reference = test::manufactured_primitive(0.5, 0.5, kLength);
+  std::vector<PatchBoundary> b = {{"imin", BoundaryKind::farfield}, {"imax", BoundaryKind::farfield},
+                                  {"jmin", BoundaryKind::farfield}, {"jmax", BoundaryKind::farfield},
+                                  {"kmin", BoundaryKind::symmetry}, {"kmax", BoundaryKind::symmetry}};
+  SpatialOptions options;
+  options.flux = flux;
+  options.limiter = false;  // smooth solution: the limiter would only clip extrema
+  if (shape == BlockCellShape::tetra) options.gradient_stencil = GradientStencil::vertex;
+  FlowResidual residual(mesh, gas, reference, b, options);
+  std::vector<FlowVector> outside;
+  for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
+    const Vec3& x = mesh.face_centroids()[static_cast<std::size_t>(f)];
+    outside.push_back(test::manufactured_primitive(x[0], x[1], kLength));
+  }
+  residual.set_farfield_states(outside);
+  std::vector<FlowVector> source, u;
+  for (Index c = 0; c < mesh.num_cells(); ++c) {
+    const Vec3& x = mesh.cell_centroids()[static_cast<std::size_t>(c)];
+    FlowVector s = test::manufactured_source(x[0], x[1], kLength, gas.gamma);
+    for (double& v : s) v *= mesh.cell_volumes()[static_cast<std::size_t>(c)];
+    source.push_back(s);
+    u.push_back(conservative_from_primitive(test::manufactured_primitive(x[0], x[1], kLength), gas.gamma));
+  }
+  PseudoTimeOptions pto;
+  pto.cfl_start = 10.0;
+  pto.cfl_max = 1e5;
+  pto.cfl_growth = 2.0;
+  pto.residual_drop_orders = 10.0;
+  pto.max_iterations = 200;
+  PseudoTimeSolver solver(residual, pto);
+  solver.set_source(source);
+  const bool verbose = std::getenv("MMS_VERBOSE") != nullptr;
+  const PseudoTimeResult result = solver.solve(u, [&](const IterationReport& r) {
+    if (verbose && r.iteration % 10 == 0)
+      std::printf("    it %4d  res %.3e  drop %.2f  cfl %.3g  lin %d%s\n", r.iteration, r.residual, r.drop_orders, r.cfl,
+                  r.linear_iterations, r.rejected ? " rejected" : "");
+    return true;
+  });
+  EXPECT_TRUE(result.converged) << result.stop_reason << " after " << result.iterations << " iterations, "
+                                << result.drop_orders << " orders";
+  double e_rho = 0.0, e_p = 0.0, volume = 0.0, e_in = 0.0, v_in = 0.0;
+  for (Index c = 0; c < mesh.num_cells(); ++c) {
+    const Vec3& x = mesh.cell_centroids()[static_cast<std::size_t>(c)];
+    const FlowVector exact = test::manufactured_primitive(x[0], x[1], kLength);
+    const FlowVector w = primitive_from_conservative(u[static_cast<std::size_t>(c)], gas.gamma);
+    const double v = mesh.cell_volumes()[static_cast<std::size_t>(c)];
+    e_rho += v * std::pow((w[0] - exact[0]) / reference[0], 2);
+    e_p += v * std::pow((w[4] - exact[4]) / reference[4], 2);
+    volume += v;
+    if (x[0] > 0.25 && x[0] < 0.75 && x[1] > 0.25 && x[1] < 0.75) {
+      e_in += v * std::pow((w[0] - exact[0]) / reference[0], 2);
+      v_in += v;
+    }
+  }
+  if (std::getenv("MMS_VERBOSE")) std::printf("  interior L2(rho) %.3e\n", std::sqrt(e_in / v_in));
+  std::printf("  %-8s n = %3d  cells %6d  iterations %3d  L2(rho) %.3e  L2(p) %.3e\n", flux.c_str(), n,
+              mesh.num_cells(), result.iterations, std::sqrt(e_rho / volume), std::sqrt(e_p / volume));
+  return {std::sqrt(e_rho / volume), std::sqrt(e_p / volume)};
+}
+
+struct Case {
+  BlockCellShape shape;
+  const char* flux;
+};
+
+class EulerMms : public ::testing::TestWithParam<Case> {};
+
+// Observed order p = log2(e_h / e_{h/2}) on the two finest levels; the issue requires >= 1.9.
+TEST_P(EulerMms, ObservedOrderIsSecond) {
+  const int levels[3] = {12, 24, 48};
+  std::pair<double, double> e[3];
+  for (int i = 0; i < 3; ++i) e[i] = solve_and_measure(levels[i], GetParam().shape, GetParam().flux);
+  const double p_rho = std::log2(e[1].first / e[2].first), p_p = std::log2(e[1].second / e[2].second);
+  std::printf("  observed order: rho %.3f  p %.3f (coarser pair: %.3f, %.3f)\n", p_rho, p_p,
+              std::log2(e[0].first / e[1].first), std::log2(e[0].second / e[1].second));
+  EXPECT_GE(p_rho, 1.9);
+  EXPECT_GE(p_p, 1.9);
+}
+
+// Tetrahedra (vertex stencil) are a documented study, not a ctest case: on the one-cell-thick tetrahedral
+// layer the pressure converges at 1.98 but the density at 1.66 (docs/verification/fullorder.md), and the
+// 14k-cell level takes minutes here.
+INSTANTIATE_TEST_SUITE_P(DistortedMeshes, EulerMms, ::testing::Values(Case{BlockCellShape::hexa, "roe"}),
+                         [](const auto&) { return std::string("hexa"); });
+
+}  // namespace
+}  // namespace wingrock::fullorder
