@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <ctime>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -434,6 +437,28 @@ std::vector<double> record_noise_levels(ceres::Problem& problem, const std::vect
   return sigma;
 }
 
+// WINGROCK_DEBUG_LAGFIT set: the wall time of each stage of a group's fit on stderr.
+class StageClock {
+ public:
+  explicit StageClock(double alpha) : alpha_(alpha), enabled_(std::getenv("WINGROCK_DEBUG_LAGFIT") != nullptr) {}
+  void lap(const char* stage) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const std::clock_t cpu = std::clock();
+    std::fprintf(stderr, "lag fit %s: %s %.1f ms (CPU %.1f ms)\n", alpha_text(alpha_).c_str(), stage,
+                 std::chrono::duration<double, std::milli>(now - last_).count(),
+                 1e3 * static_cast<double>(cpu - last_cpu_) / CLOCKS_PER_SEC);
+    last_ = now;
+    last_cpu_ = cpu;
+  }
+
+ private:
+  double alpha_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::clock_t last_cpu_ = std::clock();
+};
+
 struct GroupOutcome {
   AlphaFit fit;
   LagAlphaEstimate estimate;
@@ -446,9 +471,11 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
   out.fit.alpha = group.alpha;
   out.estimate.alpha = group.alpha;
 
+  StageClock clock(group.alpha);
   // Stage 1: static row.
   const Row static_row = fit_static_row(group, grid, options);
 
+  clock.lap("static row");
   // Stage 2: global search over the (tau1, tau2, Clp) box with the static row held.
   GlobalSearch search{&group, &grid, &static_row, loss, options.robust_loss_scale};
   std::array<double, 3> theta{options.tau1_initial, options.tau2_initial, options.clp_initial};
@@ -483,6 +510,7 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
   out.estimate.global_ssr = search.best;
   out.estimate.global_evaluations = search.evaluations;
 
+  clock.lap("global search");
   // Stage 3: Ceres polish of everything free.
   std::vector<double> table = static_row.y;
   std::vector<const DynamicData*> fit_dynamic;
@@ -616,11 +644,14 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
         weighted_ssr += r.rms * r.rms * static_cast<double>(r.samples);
   const double sigma2 = n > k ? weighted_ssr / static_cast<double>(n - k) : kNaN;
 
+  clock.lap("polish and residuals");
   // Stage 4: covariance of the listed parameters (the full problem's, marginalised), scaled by sigma^2.
   const std::size_t listed = 3 + (options.fit_static ? ng : 0);
   Eigen::MatrixXd covariance;
   {
     ceres::Covariance::Options co;
+    // Dense SVD: a Jacobian with reciprocal condition number below 1e-14 (Ceres' default) makes Compute
+    // fail, which the report states as an unavailable covariance.
     co.algorithm_type = ceres::DENSE_SVD;
     co.null_space_rank = 0;
     co.num_threads = 1;
@@ -677,6 +708,7 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
   out.fit.solver_summary = global_text + "; Ceres LM: " + std::to_string(out.estimate.polish_iterations) +
                            " iterations, cost " + number(2.0 * summary.final_cost) + ", " +
                            ceres::TerminationTypeToString(summary.termination_type) + weighting_text;
+  clock.lap("covariance");
   append_identifiability_warnings(out.fit, options.identifiability);
   return out;
 }
