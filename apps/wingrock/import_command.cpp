@@ -62,6 +62,9 @@ int run_import(const ImportSettings& s, const CommandContext& context) {
     throw UsageError(e.what());  // already "FILE:LINE: message"
   }
   campaign.created_by = std::string("wingrock ") + WINGROCK_VERSION + " import";
+  for (const auto& r : campaign.records)
+    if (const auto mismatch = datasets::forced_motion_mismatch(r); !mismatch.empty())
+      context.err << "wingrock: warning: " << mismatch << "\n";
   std::size_t samples = 0;
   for (const auto& r : campaign.records) samples += r.size();
   progress.message("read " + std::to_string(campaign.records.size()) + " records, " + std::to_string(samples) +

@@ -404,6 +404,23 @@ class ManifestReader {
 
 }  // namespace
 
+std::string forced_motion_mismatch(const Record& record, double relative_tolerance) {
+  if (record.kind != RecordKind::forced || !record.forced || !record.has_column("phi")) return {};
+  const auto& phi = record.column("phi");
+  if (phi.empty()) return {};
+  const auto [lo, hi] = std::minmax_element(phi.begin(), phi.end());
+  const double amplitude = 0.5 * (*hi - *lo), middle = 0.5 * (*hi + *lo);
+  const ForcedMotion& m = *record.forced;
+  const auto deg = [](double rad) { return shortest(std::round(rad / kDegree * 1e4) / 1e4); };
+  if (std::abs(amplitude - m.amplitude) > relative_tolerance * m.amplitude)
+    return "record '" + record.name + "': the phi data swing by +-" + deg(amplitude) + " deg, the declared amplitude is " +
+           deg(m.amplitude) + " deg";
+  if (std::abs(middle - m.phi0) > relative_tolerance * m.amplitude)
+    return "record '" + record.name + "': the phi data are centred on " + deg(middle) + " deg, the declared phi0 is " +
+           deg(m.phi0) + " deg";
+  return {};
+}
+
 Campaign import_manifest(const std::filesystem::path& manifest_path) {
   const std::string label = manifest_path.string();
   std::ifstream in(manifest_path, std::ios::binary);

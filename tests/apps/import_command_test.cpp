@@ -138,6 +138,17 @@ TEST(Import, BadInputExitsTwoNamingFileAndLineAndWritesNothing) {
   }
 }
 
+TEST(Import, WarnsWhenTheDataDisagreeWithTheDeclaredAmplitude) {
+  TempDir dir("import_amplitude");
+  write_inputs(dir, replaced(kManifest, "amplitude_deg = 5.0", "amplitude_deg = 10.0"));
+  const RunResult r = run({"import", dir / "manifest.toml", "--out", dir / "c.h5", "-q"});
+  EXPECT_EQ(r.code, 0) << r.err;  // a warning, not an error: the user may know better
+  EXPECT_NE(r.err.find("wingrock: warning: record 'forced': the phi data swing by +-5 deg, the declared amplitude is 10 deg"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(dir / "c.h5"));
+}
+
 TEST(Import, MissingArgumentsAndFiles) {
   TempDir dir("import_args");
   write_inputs(dir);

@@ -338,3 +338,28 @@ TEST(ManifestImport, DocsContainTheGeneratedKeyReference) {
   EXPECT_CONTAINS(reference, "`frequency_hz`");
   EXPECT_CONTAINS(reference, "| `inertia` | number | when any record is free");
 }
+
+TEST(ManifestImport, ForcedMotionMismatch) {
+  // phi = 0.1 + 0.2 sin(2 pi t) sampled at 100 points per period: half-range 0.2 within 0.05 % (cos(pi/100)).
+  Record r;
+  r.name = "f";
+  r.kind = RecordKind::forced;
+  r.forced = ForcedMotion{0.1, 0.2, 1.0};
+  std::vector<double> t, phi;
+  for (int i = 0; i < 200; ++i) {
+    t.push_back(0.01 * i);
+    phi.push_back(0.1 + 0.2 * std::sin(2 * std::numbers::pi * t.back()));
+  }
+  r.columns = {{"t", t, "s"}, {"phi", phi, "rad"}, {"Cl", std::vector<double>(t.size(), 0.0), "1"}};
+  EXPECT_EQ(forced_motion_mismatch(r), "");
+  r.forced->amplitude = 0.2 * 1.06;  // 6 % > 5 %
+  EXPECT_CONTAINS(forced_motion_mismatch(r), "the declared amplitude is");
+  r.forced->amplitude = 0.2 * 1.04;  // 4 % < 5 %
+  EXPECT_EQ(forced_motion_mismatch(r), "");
+  r.forced->amplitude = 0.2;
+  r.forced->phi0 = 0.0;  // off by 0.1 = 50 % of the amplitude
+  EXPECT_CONTAINS(forced_motion_mismatch(r), "centred on 5.7296 deg, the declared phi0 is 0 deg");
+  r.kind = RecordKind::free;
+  r.forced.reset();
+  EXPECT_EQ(forced_motion_mismatch(r), "");
+}

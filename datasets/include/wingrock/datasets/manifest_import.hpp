@@ -30,6 +30,12 @@ class ImportError : public std::runtime_error {
 // empty record, non-monotone time), naming file and line.
 Campaign import_manifest(const std::filesystem::path& manifest_path);
 
+// A forced record whose phi column disagrees with its declared motion: half the range of phi differs
+// from the amplitude, or its mid-range from phi0, by more than `relative_tolerance` x amplitude
+// (independent of the time origin of the data). Empty when consistent or not a forced record. A
+// manifest amplitude in the wrong unit would otherwise corrupt every derivative (Cl_beta = Cls / amplitude).
+std::string forced_motion_mismatch(const Record& record, double relative_tolerance = 0.05);
+
 // Key reference of manifests in Markdown, generated from the single declaration of the keys;
 // docs/campaign-format.md contains it verbatim (a test checks).
 std::string manifest_reference_markdown();
