@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -157,13 +158,7 @@ id::RecordResidual residual_of(const datasets::Record& r, const std::vector<doub
 }
 
 FitOutcome fit_lag(const std::vector<datasets::Record>& records, const id::RecordSelection& selection,
-                   const rom::RigParameters& rig, const IdentifySettings& s) {
-  if (s.loss != "none" && s.loss != "huber" && s.loss != "cauchy")
-    throw UsageError("--loss: the lag fit takes none, huber or cauchy, got '" + s.loss + "'");
-  if (!s.terms.empty()) throw UsageError("--terms: only the polynomial family has terms");
-  id::LagFitOptions o;
-  o.robust_loss = s.loss;
-  o.robust_loss_scale = s.loss_scale;
+                   const rom::RigParameters& rig, id::LagFitOptions o) {
   // Groups with records to fit go to the lag fit (their hold-outs by name); a group whose records are
   // all held out is evaluated here with the model interpolated in alpha.
   std::vector<const id::RecordGroup*> unfitted;
@@ -175,8 +170,6 @@ FitOutcome fit_lag(const std::vector<datasets::Record>& records, const id::Recor
     o.alphas.push_back(g.alpha);
     for (std::size_t i : g.holdout) o.holdout.push_back(records[i].name);
   }
-  o.alpha_tolerance = id::kAlphaMatchToleranceDeg * kRadPerDeg;
-  if (const std::string e = o.validate(); !e.empty()) throw UsageError("lag fit: " + e);
 
   auto result = std::make_shared<id::LagFitResult>(fit_lag_model(records, rig, o));
   std::unique_ptr<rom::LagModel> model = id::make_lag_model(*result);
@@ -217,8 +210,8 @@ FitOutcome fit_lag(const std::vector<datasets::Record>& records, const id::Recor
   return out;
 }
 
-FitOutcome fit_equation_error(const std::vector<datasets::Record>& records, const id::RecordSelection& selection,
-                              id::EquationErrorFamily family, const IdentifySettings& s) {
+// The equation-error options from the settings. Throws UsageError naming the option.
+id::EquationErrorOptions equation_error_options(id::EquationErrorFamily family, const IdentifySettings& s) {
   id::EquationErrorOptions o;
   o.family = family;
   if (!s.terms.empty()) {
@@ -238,6 +231,24 @@ FitOutcome fit_equation_error(const std::vector<datasets::Record>& records, cons
     if (e.find("robust_loss") != std::string::npos) throw UsageError("--loss: " + e);
     throw UsageError("--terms: " + e);
   }
+  return o;
+}
+
+// The lag options the settings fix (the groups and hold-outs come from the selection).
+id::LagFitOptions lag_options(const IdentifySettings& s) {
+  if (s.loss != "none" && s.loss != "huber" && s.loss != "cauchy")
+    throw UsageError("--loss: the lag fit takes none, huber or cauchy, got '" + s.loss + "'");
+  if (!s.terms.empty()) throw UsageError("--terms: only the polynomial family has terms");
+  id::LagFitOptions o;
+  o.robust_loss = s.loss;
+  o.robust_loss_scale = s.loss_scale;
+  o.alpha_tolerance = id::kAlphaMatchToleranceDeg * kRadPerDeg;
+  if (const std::string e = o.validate(); !e.empty()) throw UsageError("lag fit: " + e);
+  return o;
+}
+
+FitOutcome fit_equation_error(const std::vector<datasets::Record>& records, const id::RecordSelection& selection,
+                              const id::EquationErrorOptions& o) {
   auto result = std::make_shared<id::EquationErrorResult>(id::fit_equation_error(records, selection, o));
   FitOutcome out;
   out.report = result->report;
@@ -411,6 +422,10 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
   } catch (const id::SelectionError& e) {
     throw UsageError(std::string("--holdout: ") + e.what());
   }
+  std::optional<id::LagFitOptions> lag_settings;
+  std::optional<id::EquationErrorOptions> equation_settings;
+  if (lag) lag_settings = lag_options(s);
+  else equation_settings = equation_error_options(*family, s);
   check_output_file(s.out, "--out");
   if (!s.json.empty()) check_output_file(s.json, "--json");
   if (!s.plots.empty()) check_output_folder(s.plots, "--plots");
@@ -446,7 +461,7 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
 
   FitOutcome fit;
   try {
-    fit = lag ? fit_lag(records, selection, rig, s) : fit_equation_error(records, selection, *family, s);
+    fit = lag ? fit_lag(records, selection, rig, *lag_settings) : fit_equation_error(records, selection, *equation_settings);
   } catch (const std::invalid_argument& e) {
     throw UsageError(s.campaign + ": " + e.what());  // the data cannot support the fit asked for
   }
