@@ -236,6 +236,25 @@ TEST(LagFit, HoldOutFreeRecordsAndTheSingleAlphaModel) {
   EXPECT_NEAR(model->cl_static().alpha_grid()[1], e.alpha + kDeg, 1e-15);
   for (std::size_t j = 0; j < result.phi_grid.size(); ++j)
     EXPECT_DOUBLE_EQ(model->cl_static().evaluate(e.alpha + 0.3 * kDeg, result.phi_grid[j]).value, e.cl_static[j]);
+
+  // The fit's own PCHIP and exponential update against rom::LagModel (rom's PCHIP) integrated by RK4:
+  // a clean 20 deg, 1 Hz record of the identified model, sampled at 2 kHz, simulated by the fit's kernel.
+  // Reference error of the kernel for smooth u: about (h w)^2 / 12 |u| = 2e-8; tolerance 1e-7.
+  ForcedRecordSpec spec;
+  spec.alpha = e.alpha;
+  spec.amplitude = 20.0 * kDeg;
+  spec.frequency = 1.0;
+  spec.duration = 1.0;
+  spec.sample_interval = 5e-4;
+  spec.name = "identified_model_check";
+  const datasets::Record check = synthesize_forced_record(*model, truth.rig, spec);
+  const std::vector<double> kernel = simulate_lag_record(result, check);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < kernel.size(); ++k) {
+    EXPECT_NEAR(kernel[k], check.column("Cl")[k], 1e-7) << "k = " << k;
+    worst = std::max(worst, std::abs(kernel[k] - check.column("Cl")[k]));
+  }
+  std::cout << "fit kernel vs rom::LagModel + RK4: max |dCl| = " << worst << "\n";
 }
 
 // Static points 20 times noisier than the forced records: per-record weighting gives the nodes that only
