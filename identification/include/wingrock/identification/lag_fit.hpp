@@ -12,7 +12,8 @@
 //   - rotary records are not used (listed in LagFitResult::ignored_records).
 // Stages: (1) the static row from the static records alone (least squares on the node values);
 // (2) an NLopt global search of the summed squares over the (tau1, tau2, Clp) box with the static row
-// held and steady initial states; (3) a Ceres Levenberg-Marquardt polish of everything free (tau1,
+// held and free initial states at their least-squares values (closed form: Cl is affine in Cl_v(t0));
+// (3) a Ceres Levenberg-Marquardt polish of everything free (tau1,
 // tau2, Clp, free initial states, and the static row with fit_static) with automatic derivatives and the
 // options' robust loss (with per-record weighting, a second polish with each record's residuals
 // divided by its noise level); (4) covariance by ceres::Covariance at the optimum scaled by
@@ -29,6 +30,9 @@
 // Units: SI, radians, seconds. tau1, tau2 in s; Clp per unit p_hat; the p_hat of a record uses its own
 // span and speed (the rig's when a record leaves them NaN). The time constants are in seconds, so
 // records at another speed than the rig's describe another model: keep one speed per fit.
+//
+// Debug: with the environment variable WINGROCK_DEBUG_LAGFIT set, the wall and CPU time of each stage
+// of each group go to stderr.
 
 #include <memory>
 #include <span>
