@@ -1,7 +1,11 @@
 // A 60 s free-to-roll simulation of the 2-state rig (delta80-demo model, alpha = 23 deg, released from
-// rest at phi0 = 5 deg): CVODE with the default tolerances (rtol 1e-8, atol 1e-10) and peak events,
-// then attractor classification. Target: < 5 ms. Baseline in the same run: 60 s of fixed-step RK4 at
-// 1 ms on the same right-hand side (240k rhs calls, no error control), so the ratio is meaningful.
+// rest at phi0 = 5 deg) with peak events, then attractor classification. Target: < 5 ms.
+// BM_Simulate60s_SimulateDefault is what `wingrock simulate` does by default (ARKODE ERK Dormand-Prince
+// 5(4), rtol 1e-6, atol 1e-9, a sample every duration / 5000); the others are CVODE BDF / Adams and a
+// tolerance sweep. Baseline in the same run: 60 s of fixed-step RK4 at 1 ms on the same right-hand side
+// (240k rhs calls, no error control), so ratios are meaningful on a loaded machine.
+// Counter amplitude_rel_error: |amplitude / reference - 1| with the reference amplitude from CVODE BDF
+// at rtol 1e-11, atol 1e-13 (computed once, outside the timed loops).
 
 #include <benchmark/benchmark.h>
 
@@ -35,14 +39,31 @@ const Setup& demo_rig() {
   return setup;
 }
 
-void simulate(benchmark::State& state, dynamics::IntegrationMethod method, double output_interval,
-              double rtol = 1e-8, double atol = 1e-10) {
-  const Setup& s = demo_rig();
+dynamics::IntegratorOptions integrator(dynamics::IntegrationMethod method, double output_interval, double rtol,
+                                       double atol) {
   dynamics::IntegratorOptions options;
   options.method = method;
   options.output_interval = output_interval;
   options.relative_tolerance = rtol;
   options.absolute_tolerance = atol;
+  return options;
+}
+
+double reference_amplitude() {
+  static const double amplitude = [] {
+    const Setup& s = demo_rig();
+    const dynamics::Trajectory tr = dynamics::integrate(
+        *s.system, s.x0, s.lambda, 60.0, integrator(dynamics::IntegrationMethod::bdf, 0.01, 1e-11, 1e-13));
+    return dynamics::classify_attractor(tr).amplitude;
+  }();
+  return amplitude;
+}
+
+void simulate(benchmark::State& state, dynamics::IntegrationMethod method, double output_interval,
+              double rtol = 1e-8, double atol = 1e-10) {
+  const Setup& s = demo_rig();
+  const double reference = reference_amplitude();
+  const dynamics::IntegratorOptions options = integrator(method, output_interval, rtol, atol);
   dynamics::AttractorEstimate estimate;
   std::size_t samples = 0, peaks = 0;
   for (auto _ : state) {
@@ -54,6 +75,7 @@ void simulate(benchmark::State& state, dynamics::IntegrationMethod method, doubl
     benchmark::DoNotOptimize(estimate);
   }
   state.counters["amplitude_deg"] = estimate.amplitude / kDeg;
+  state.counters["amplitude_rel_error"] = std::abs(estimate.amplitude / reference - 1.0);
   state.counters["frequency_hz"] = estimate.frequency;
   state.counters["limit_cycle"] = estimate.kind == dynamics::AttractorKind::limit_cycle;
   state.counters["samples"] = static_cast<double>(samples);
@@ -65,12 +87,18 @@ void BM_Simulate60s_BDF_EveryStep(benchmark::State& state) { simulate(state, dyn
 void BM_Simulate60s_Adams_Output10ms(benchmark::State& state) {
   simulate(state, dynamics::IntegrationMethod::adams, 0.01);
 }
-// ARKODE explicit Dormand-Prince 5(4) at rtol 1e-6: the cheapest setting that still reproduces the
-// cycle amplitude to ~1e-6 relative (continuation agreement needs 1e-3).
-void BM_Simulate60s_ERK_Output10ms(benchmark::State& state) {
-  simulate(state, dynamics::IntegrationMethod::explicit_rk, 0.01, 1e-6, 1e-8);
+// The default of `wingrock simulate`: ARKODE explicit Dormand-Prince 5(4) at rtol 1e-6, atol 1e-9, a
+// sample every 60 s / 5000 = 12 ms.
+void BM_Simulate60s_SimulateDefault(benchmark::State& state) {
+  simulate(state, dynamics::IntegrationMethod::explicit_rk, 60.0 / 5000.0, 1e-6, 1e-9);
 }
-BENCHMARK(BM_Simulate60s_ERK_Output10ms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Simulate60s_SimulateDefault)->Unit(benchmark::kMillisecond);
+// ERK tolerance sweep: arg = -log10 rtol, atol = rtol / 1000, a sample every 10 ms.
+void BM_Simulate60s_ERK(benchmark::State& state) {
+  const double rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  simulate(state, dynamics::IntegrationMethod::explicit_rk, 0.01, rtol, rtol * 1e-3);
+}
+BENCHMARK(BM_Simulate60s_ERK)->DenseRange(5, 8)->Unit(benchmark::kMillisecond);
 
 // Tolerance sweep: args = (method 0 bdf / 1 adams, -log10 rtol); atol = rtol / 100; every step stored.
 void BM_Simulate60s_Tolerance(benchmark::State& state) {
