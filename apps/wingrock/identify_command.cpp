@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -57,6 +58,10 @@ CLI::App* add_identify_command(CLI::App& app, IdentifySettings& s) {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A sting angle in degrees as the campaign gave it: the shortest decimal that converts back to the
+// same radians (20 rather than 19.999999999999996).
+double alpha_deg(double radians) { return std::strtod(rom::degrees_text(radians).c_str(), nullptr); }
 
 // ---- TOML text of the fit report -------------------------------------------------------------------
 
@@ -291,7 +296,7 @@ std::string fit_report_toml(const FitOutcome& fit, const IdentifySettings& s, co
   o << "warnings = " << toml_list(warnings, str) << "\n";
   for (const id::AlphaFit& g : fit.report.groups) {
     o << "\n[[fit.groups]]\n";
-    o << "alpha_deg = " << toml_number(g.alpha * kDegPerRad) << "\n";
+    o << "alpha_deg = " << toml_number(alpha_deg(g.alpha)) << "\n";
     o << "observations = " << g.observations << "\n";
     o << "ssr = " << toml_number(g.ssr) << "\n";
     o << "aic = " << toml_number(g.aic) << "\n";
@@ -358,12 +363,12 @@ json summary_json(const FitOutcome& fit, const IdentifySettings& s, const Comman
   json alphas = json::array();
   json parameters = json::object(), correlations = json::array(), list = json::array();
   for (const id::AlphaFit& g : fit.report.groups) {
-    alphas.push_back(g.alpha * kDegPerRad);
+    alphas.push_back(alpha_deg(g.alpha));
     std::vector<std::string> names;
     for (const id::ParameterEstimate& p : g.parameters) {
       names.push_back(p.name);
       if (!parameters.contains(p.name)) parameters[p.name] = json::array();
-      parameters[p.name].push_back({{"alpha_deg", g.alpha * kDegPerRad},
+      parameters[p.name].push_back({{"alpha_deg", alpha_deg(g.alpha)},
                                     {"value", number_or_null(p.estimate.value)},
                                     {"std", number_or_null(p.estimate.std)},
                                     {"at_bound", p.at_bound}});
@@ -377,14 +382,14 @@ json summary_json(const FitOutcome& fit, const IdentifySettings& s, const Comman
         matrix.push_back(row);
       }
     }
-    correlations.push_back({{"alpha_deg", g.alpha * kDegPerRad}, {"parameters", names}, {"matrix", matrix}});
+    correlations.push_back({{"alpha_deg", alpha_deg(g.alpha)}, {"parameters", names}, {"matrix", matrix}});
     for (const id::RecordResidual& r : g.records) {
       const datasets::Record* rec = nullptr;
       for (const auto& x : records)
         if (x.name == r.record) rec = &x;
       list.push_back({{"name", r.record},
                       {"kind", rec ? std::string(datasets::to_string(rec->kind)) : std::string()},
-                      {"alpha_deg", g.alpha * kDegPerRad},
+                      {"alpha_deg", alpha_deg(g.alpha)},
                       {"samples", r.samples},
                       {"rms", number_or_null(r.rms)},
                       {"nrmse", number_or_null(r.nrmse)},
@@ -471,7 +476,7 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
   // The model file: rig, identified model, fit report.
   rom::ModelFileWriteOptions write;
   std::string alpha_list;
-  for (const id::AlphaFit& g : fit.report.groups) alpha_list += (alpha_list.empty() ? "" : ", ") + g10(g.alpha * kDegPerRad);
+  for (const id::AlphaFit& g : fit.report.groups) alpha_list += (alpha_list.empty() ? "" : ", ") + g10(alpha_deg(g.alpha));
   write.header_comment = "Identified by wingrock " + std::string(WINGROCK_VERSION) + " identify: " + s.model + " model, " +
                          fit.method + ",\nfrom " + s.campaign + " (" + std::to_string(fit.records_used.size()) +
                          " records fitted, " + std::to_string(fit.holdout_records.size()) + " held out; alpha_deg = " +
@@ -497,7 +502,7 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
         const std::vector<double>& cl = r->column("Cl");
         const bool has_t = r->has_column("t");
         for (std::size_t i = 0; i < cl.size(); ++i) {
-          csv << r->name << ',' << datasets::to_string(r->kind) << ',' << r->conditions.alpha * kDegPerRad << ','
+          csv << r->name << ',' << datasets::to_string(r->kind) << ',' << alpha_deg(r->conditions.alpha) << ','
               << (held.count(r->name) ? 1 : 0) << ',';
           if (has_t) csv << r->column("t")[i];
           csv << ',' << phi[i] * kDegPerRad << ',' << cl[i] << ',' << model_cl[i] << '\n';
@@ -518,7 +523,7 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
               << " alpha group(s), " << fit.records_used.size() << " records fitted, " << fit.holdout_records.size()
               << " held out\n";
   for (const id::AlphaFit& g : fit.report.groups) {
-    context.out << "  alpha " << g10(g.alpha * kDegPerRad) << " deg:";
+    context.out << "  alpha " << g10(alpha_deg(g.alpha)) << " deg:";
     if (g.parameters.empty()) context.out << " (held out, not fitted)";
     for (const id::ParameterEstimate& p : g.parameters)
       context.out << "  " << p.name << " = " << id::format_estimate(p.estimate) << (p.at_bound ? " (at bound)" : "");
@@ -532,8 +537,14 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
     context.out << "\n";
   }
   char totals[200];
-  std::snprintf(totals, sizeof totals, "  NRMSE %.4g  hold-out NRMSE %.4g  AIC %.6g  BIC %.6g  warnings %zu\n",
-                fit.report.nrmse(), fit.report.holdout_nrmse(), fit.report.aic(), fit.report.bic(), warnings.size());
+  std::snprintf(totals, sizeof totals, "  NRMSE %.4g", fit.report.nrmse());
+  context.out << totals;
+  if (!std::isnan(fit.report.holdout_nrmse())) {
+    std::snprintf(totals, sizeof totals, "  hold-out NRMSE %.4g", fit.report.holdout_nrmse());
+    context.out << totals;
+  }
+  std::snprintf(totals, sizeof totals, "  AIC %.6g  BIC %.6g  warnings %zu\n", fit.report.aic(), fit.report.bic(),
+                warnings.size());
   context.out << totals;
   context.out << "  model written to " << s.out << "\n";
   return 0;
