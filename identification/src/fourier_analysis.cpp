@@ -79,6 +79,8 @@ std::string HarmonicFitOptions::validate() const {
 std::string TransientOptions::validate() const {
   if (!(periodicity_tolerance > 0.0) || !std::isfinite(periodicity_tolerance))
     return "periodicity_tolerance must be finite and > 0";
+  if (!(periodicity_sigmas > 0.0) || !std::isfinite(periodicity_sigmas))
+    return "periodicity_sigmas must be finite and > 0";
   if (min_periods_kept < 1) return "min_periods_kept must be >= 1";
   return {};
 }
@@ -174,30 +176,53 @@ TransientRemoval find_transient(std::span<const double> t, std::span<const doubl
     out.start_time = t0;
     return out;
   }
+  // Harmonics of the check: at least kCheckHarmonics where the periods hold enough samples, so that
+  // the loop's own non-elliptic shape does not count as noise and hide a transient.
+  std::size_t fewest = t.size();
+  for (int i = 0; i < whole; ++i)
+    fewest = std::min(fewest, first_index_at(t, t0 + (i + 1) * period, period) - first_index_at(t, t0 + i * period, period));
+  constexpr int kCheckHarmonics = 3;
   HarmonicFitOptions per_period;
   per_period.harmonics = harmonics;
+  if (harmonics < kCheckHarmonics && fewest > static_cast<std::size_t>(2 * (2 * kCheckHarmonics + 1)))
+    per_period.harmonics = kCheckHarmonics;
   per_period.residual_model = ResidualModel::white;
-  std::vector<Eigen::VectorXd> coefficients;
+  std::vector<Eigen::VectorXd> coefficients, variances;
   for (int i = 0; i < whole; ++i) {
     const std::size_t a = first_index_at(t, t0 + i * period, period);
     const std::size_t b = first_index_at(t, t0 + (i + 1) * period, period);
     if (b - a <= p)
       throw std::invalid_argument("transient removal: period " + std::to_string(i) + " holds " + std::to_string(b - a) +
                                   " samples, the periodicity check needs more than " + std::to_string(p));
-    coefficients.push_back(fit_harmonics(t.subspan(a, b - a), y.subspan(a, b - a), frequency, per_period).coefficients);
+    const HarmonicFit fit = fit_harmonics(t.subspan(a, b - a), y.subspan(a, b - a), frequency, per_period);
+    coefficients.push_back(fit.coefficients);
+    variances.push_back(fit.white_covariance.diagonal());
   }
   const Eigen::VectorXd& last = coefficients.back();
   double amplitude = 0.0;
-  for (int k = 1; k <= harmonics; ++k) amplitude += std::hypot(last[2 * k - 1], last[2 * k]);
+  for (int k = 1; k <= per_period.harmonics; ++k) amplitude += std::hypot(last[2 * k - 1], last[2 * k]);
   if (!(amplitude > 0.0)) amplitude = std::max(std::abs(last[0]), std::numeric_limits<double>::min());
-  for (int i = 0; i + 1 < whole; ++i)
-    out.period_mismatch.push_back((coefficients[i] - coefficients[i + 1]).norm() / amplitude);
+  std::vector<bool> agree;
+  for (int i = 0; i + 1 < whole; ++i) {
+    const Eigen::VectorXd difference = coefficients[i] - coefficients[i + 1];
+    // Noise level of the converged state: the last whole period's, for both members of the pair (a
+    // transient inflates the residual of its own period and would hide itself).
+    const Eigen::VectorXd std = (2.0 * variances.back()).cwiseSqrt();
+    double sigmas = 0.0;
+    for (Eigen::Index j = 0; j < difference.size(); ++j)
+      sigmas = std::max(sigmas, difference[j] == 0.0 ? 0.0
+                                : std[j] > 0.0      ? std::abs(difference[j]) / std[j]
+                                                    : std::numeric_limits<double>::infinity());
+    out.period_mismatch.push_back(difference.norm() / amplitude);
+    out.period_sigmas.push_back(sigmas);
+    agree.push_back(sigmas <= options.periodicity_sigmas || out.period_mismatch.back() <= options.periodicity_tolerance);
+  }
 
   const int max_drop = std::max(0, whole - options.min_periods_kept);
   out.periodic = false;
   out.periods_dropped = max_drop;
   for (int i = 0; i <= max_drop && i + 1 < whole; ++i) {
-    if (out.period_mismatch[i] <= options.periodicity_tolerance) {
+    if (agree[static_cast<std::size_t>(i)]) {
       out.periods_dropped = i;
       out.periodic = true;
       break;

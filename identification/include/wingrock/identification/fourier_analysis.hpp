@@ -24,10 +24,19 @@
 // fitted frequencies. docs/verification/fourier-derivatives.md shows the coverage of both.
 //
 // Transient removal is in whole periods from the first sample. Automatic: each whole period is fitted
-// on its own (K harmonics + mean); leading periods are dropped until period i and period i+1 agree,
-// i.e. the norm of the difference of their coefficient vectors is within `periodicity_tolerance` of
-// the periodic part's amplitude sum_k |c_k| (of the last whole period). Per-period fits compare the
-// periodic part only, so sample noise averages out instead of failing the check.
+// on its own (mean + max(K, 3) harmonics when each period holds more than 14 samples, else K; white
+// covariance — the extra harmonics keep a non-elliptic loop's shape out of the noise estimate, where
+// it would hide a transient); leading periods are dropped until period i and
+// period i+1 agree, which they do when either
+//   every coefficient differs by at most `periodicity_sigmas` standard errors of the difference
+//   (sqrt(2 var) with var the white variance of that coefficient in the last whole period: a transient
+//   inflates its own period's residual and would otherwise hide itself): a difference noise explains; or
+//   the norm of the difference is within `periodicity_tolerance` of the periodic amplitude
+//   sum_k |c_k| (of the last whole period): the floor that decides for (nearly) noise-free data.
+// A fixed relative tolerance alone is not enough: at low reduced frequency Clc is a few % of the
+// amplitude, and a transient below a 2 % mismatch still biased Clp_eff by several standard errors on
+// the shipped synthetic campaign. Per-period fits compare the periodic part only, so sample noise
+// averages out instead of failing the check.
 
 #include <cstddef>
 #include <span>
@@ -79,7 +88,8 @@ HarmonicFit fit_harmonics(std::span<const double> t, std::span<const double> y, 
 
 struct TransientOptions {
   int periods = -1;                     // whole periods dropped; < 0 = automatic periodicity check
-  double periodicity_tolerance = 0.02;  // automatic: relative agreement of consecutive periods (> 0)
+  double periodicity_sigmas = 3.0;      // automatic: agreement within this many standard errors (> 0)
+  double periodicity_tolerance = 1e-3;  // automatic: or within this fraction of the amplitude (> 0)
   int min_periods_kept = 2;             // automatic: never drop below this many whole periods (>= 1)
   std::string validate() const;
 };
@@ -88,7 +98,8 @@ struct TransientRemoval {
   int periods_dropped = 0;
   double start_time = 0.0;              // s, first time kept: t_first + periods_dropped / f
   bool periodic = true;                 // automatic: a converged pair of periods was found
-  std::vector<double> period_mismatch;  // automatic: relative mismatch of periods (i, i+1), i = 0, 1, ...
+  std::vector<double> period_mismatch;  // automatic: |c_i - c_i+1| / amplitude, i = 0, 1, ...
+  std::vector<double> period_sigmas;    // automatic: max_j |c_i,j - c_i+1,j| / std of that difference
 };
 
 // Whole periods to drop at the start of (t, y). Automatic mode: when no pair of consecutive periods
