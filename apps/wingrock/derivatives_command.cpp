@@ -408,9 +408,8 @@ int run_derivatives(const DerivativesSettings& s, const CommandContext& context)
   for (const auto& f : forced)
     if (!f.derivatives.transient.periodic)
       context.err << "wingrock: warning: derivatives: record '" << f.record->name
-                  << "': no two consecutive periods agree within "
-                  << format_number(forced_options.transient.periodicity_tolerance * 100)
-                  << " % (not periodic, or too short); the last periods were used\n";
+                  << "': no two consecutive periods agree (not periodic, or too short); the last "
+                  << forced_options.transient.min_periods_kept << " whole periods were used\n";
 
   json results;
   results["records"] = json::array();
@@ -436,6 +435,7 @@ int run_derivatives(const DerivativesSettings& s, const CommandContext& context)
                            {"campaign", s.campaign},
                            {"harmonics", s.harmonics},
                            {"transient_periods", forced_options.transient.periods},
+                           {"periodicity_sigmas", forced_options.transient.periodicity_sigmas},
                            {"periodicity_tolerance", forced_options.transient.periodicity_tolerance},
                            {"errors", s.errors},
                            {"newey_west_bandwidth_periods", forced_options.fit.bandwidth_periods},

@@ -128,9 +128,9 @@ TEST(FourierAnalysis, NonUniformSamplingIsExact) {
 // A decaying start-up transient 0.01 e^{-t/0.15 s} (2.1 times the first-harmonic amplitude A = 0.0047 at
 // t = 0): the periodicity check must drop the periods where it is visible. At 2 Hz the transient falls
 // by e^{-0.5/0.15} = 0.036 per period, so the mismatch of periods (i, i+1) relative to A falls from ~1 by
-// that factor per period (measured 0.82, 0.029, 0.0010, ...): with the 2 % tolerance 2 (or, with a
-// slightly different decay, 3) periods are dropped; what remains (< 1.5e-5 absolute, decaying) moves
-// the derivatives by < 1e-3 relative.
+// that factor per period (measured 0.90, 0.032, 0.0012, 4e-5, ...). Noise-free, the residual-based
+// criterion is strict, and the 1e-3 relative floor decides: 3 periods dropped (2 would be acceptable);
+// what remains (< 1.5e-5 absolute after 2 periods, decaying) moves the derivatives by < 1e-3 relative.
 TEST(FourierAnalysis, AutomaticTransientRemovalDropsTheStartUp) {
   const Truth truth;
   const auto m = motion_at();
