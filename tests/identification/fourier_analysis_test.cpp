@@ -160,8 +160,8 @@ TEST(FourierAnalysis, AutomaticTransientRemovalDropsTheStartUp) {
 namespace {
 
 // Noise of 2 % of the first-harmonic amplitude (Gaussian, white) plus buffet: 4 sinusoids at random
-// frequencies in [7 f, 20 f] (not harmonics), each 3 % of the amplitude, random phases; plus a 2nd
-// harmonic (K = 1 still, it is orthogonal over whole periods only approximately after transient removal).
+// frequencies in [7 f, 20 f] (not harmonics, so they leak slightly into any finite window), each 3 % of
+// the amplitude, random phases.
 std::vector<double> buffeted(const std::vector<double>& t, const Truth& truth, const wid::ForcedOscillation& m,
                              unsigned seed) {
   auto y = signal(t, truth, m);
