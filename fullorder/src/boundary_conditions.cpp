@@ -10,13 +10,14 @@ std::string_view to_string(BoundaryKind kind) {
     case BoundaryKind::slip_wall: return "slip_wall";
     case BoundaryKind::no_slip_wall: return "no_slip_wall";
     case BoundaryKind::symmetry: return "symmetry";
+    case BoundaryKind::prescribed: return "prescribed";
   }
   return "?";
 }
 
 std::optional<BoundaryKind> parse_boundary_kind(std::string_view name) {
   for (BoundaryKind k : {BoundaryKind::farfield, BoundaryKind::slip_wall, BoundaryKind::no_slip_wall,
-                         BoundaryKind::symmetry})
+                         BoundaryKind::symmetry, BoundaryKind::prescribed})
     if (to_string(k) == name) return k;
   return std::nullopt;
 }

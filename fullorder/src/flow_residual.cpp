@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "wingrock/fullorder/block_sparse_matrix.hpp"
+#include "wingrock/fullorder/viscous_flux.hpp"
 
 namespace wingrock::fullorder {
 
@@ -121,6 +122,7 @@ BoundaryState boundary_state(const PatchBoundary& b, const FlowVector& wi, const
     case BoundaryKind::slip_wall: return slip_wall_state(wi, n, b.wall_velocity);
     case BoundaryKind::symmetry: return slip_wall_state(wi, n, Vec3{0.0, 0.0, 0.0});
     case BoundaryKind::no_slip_wall: return no_slip_wall_state(wi, b.wall_velocity);
+    case BoundaryKind::prescribed: return {w_inf, w_inf};
   }
   return {wi, wi};
 }
@@ -153,9 +155,10 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
                             .face;
   }
   const bool second = options_.order == 2;
+  const bool viscous = options_.model == FlowModel::navier_stokes;
   const auto centres = mesh_.cell_centroids();
   const auto face_centres = mesh_.face_centroids();
-  if (second) {
+  if (second || viscous) {
     // Boundary face states from the cell-centre states are O(h) off, which would make the gradients of
     // boundary cells O(1) wrong; the face states come instead from the interior state extrapolated with
     // gradients of the interior stencil (plus symmetry planes, where the face state is exact to O(h^2)).
@@ -173,8 +176,60 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
                               .face;
     }
     gradients_.compute(mesh_, w_, boundary_face_, grad_);
-    if (options_.limiter) limiter_.compute(mesh_, w_, boundary_face_, grad_, psi_);
+    if (second && options_.limiter) limiter_.compute(mesh_, w_, boundary_face_, grad_, psi_);
   }
+  const double gas_constant = gas_.gas_constant;
+  const double cp = gamma * gas_constant / (gamma - 1.0);
+  // grad T from grad rho and grad p: T = p / (rho R).
+  auto temperature_gradient = [&](std::size_t c) {
+    const FlowVector& w = w_[c];
+    Vec3 g;
+    for (int d = 0; d < 3; ++d) g[d] = (grad_[c][4][d] - w[4] / w[0] * grad_[c][0][d]) / (w[0] * gas_constant);
+    return g;
+  };
+  // Viscous flux through face f (per unit area), from the face state and the corrected face gradients.
+  auto viscous_face_flux = [&](Index f) {
+    const auto fi = static_cast<std::size_t>(f);
+    const auto o = static_cast<std::size_t>(mesh_.face_owner(f));
+    const Vec3& n = unit_normal_[fi];
+    VelocityTemperatureGradient g;
+    Vec3 velocity;
+    double temperature = 0.0;
+    bool heat_flux = true;
+    const Vec3 tl = temperature_gradient(o);
+    const double t_left = w_[o][4] / (w_[o][0] * gas_constant);
+    if (f < ni) {
+      const auto nb = static_cast<std::size_t>(mesh_.face_neighbour(f));
+      const Vec3 tr = temperature_gradient(nb);
+      const double t_right = w_[nb][4] / (w_[nb][0] * gas_constant);
+      const Vec3 d{centres[nb][0] - centres[o][0], centres[nb][1] - centres[o][1], centres[nb][2] - centres[o][2]};
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 avg{0.5 * (grad_[o][1 + i][0] + grad_[nb][1 + i][0]), 0.5 * (grad_[o][1 + i][1] + grad_[nb][1 + i][1]),
+                       0.5 * (grad_[o][1 + i][2] + grad_[nb][1 + i][2])};
+        g[static_cast<std::size_t>(i)] = corrected_face_gradient(avg, w_[o][1 + i], w_[nb][1 + i], d);
+        velocity[static_cast<std::size_t>(i)] = 0.5 * (w_[o][1 + i] + w_[nb][1 + i]);
+      }
+      const Vec3 avg{0.5 * (tl[0] + tr[0]), 0.5 * (tl[1] + tr[1]), 0.5 * (tl[2] + tr[2])};
+      g[3] = corrected_face_gradient(avg, t_left, t_right, d);
+      temperature = 0.5 * (t_left + t_right);
+    } else {
+      const auto b = static_cast<std::size_t>(f - ni);
+      const FlowVector& wf = boundary_face_[b];
+      const Vec3& xf = face_centres[fi];
+      const Vec3 d{xf[0] - centres[o][0], xf[1] - centres[o][1], xf[2] - centres[o][2]};
+      for (int i = 0; i < 3; ++i) {
+        g[static_cast<std::size_t>(i)] = corrected_face_gradient(grad_[o][1 + i], w_[o][1 + i], wf[1 + i], d);
+        velocity[static_cast<std::size_t>(i)] = wf[1 + i];
+      }
+      const double t_face = wf[4] / (wf[0] * gas_constant);
+      g[3] = corrected_face_gradient(tl, t_left, t_face, d);
+      temperature = t_face;
+      const BoundaryKind kind = boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])].kind;
+      heat_flux = kind == BoundaryKind::farfield || kind == BoundaryKind::prescribed;
+    }
+    const double mu = laminar_viscosity(gas_, temperature);
+    return viscous_flux(velocity, g, n, mu, heat_flux ? cp * mu / gas_.prandtl : 0.0);
+  };
   auto reconstruct = [&](Index cell, Index face) {
     const auto c = static_cast<std::size_t>(cell);
     if (!second) return w_[c];
@@ -201,6 +256,10 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
                .ghost;
     }
     FlowVector flux = flux_->flux(wl, wr, n, vn_[fi]);
+    if (viscous) {
+      const FlowVector fv = viscous_face_flux(f);
+      for (int k = 0; k < kFlowVariables; ++k) flux[k] -= fv[k];
+    }
     for (double& v : flux) v *= face_area_[fi];
     face_flux_[fi] = flux;
   }
@@ -227,6 +286,13 @@ void FlowResidual::spectral_radii(std::span<double> out) const {
     auto radius = [&](const FlowVector& w) {
       return std::abs(w[1] * n[0] + w[2] * n[1] + w[3] * n[2] - vn_[fi]) + sound_speed(w, gas_.gamma);
     };
+    // Viscous spectral radius (Blazek eq. 6.21): max(4/3, gamma/Pr) mu / rho |S|^2 / V.
+    auto viscous_radius = [&](const FlowVector& w, std::size_t face, std::size_t cell) {
+      if (options_.model != FlowModel::navier_stokes) return 0.0;
+      const double mu = laminar_viscosity(gas_, w[4] / (w[0] * gas_.gas_constant));
+      return std::max(4.0 / 3.0, gas_.gamma / gas_.prandtl) * mu / w[0] * face_area_[face] * face_area_[face] /
+             mesh_.cell_volumes()[cell];
+    };
     const Index o = mesh_.face_owner(f);
     if (f < ni) {
       const Index nb = mesh_.face_neighbour(f);
@@ -234,10 +300,11 @@ void FlowResidual::spectral_radii(std::span<double> out) const {
       for (int k = 0; k < kFlowVariables; ++k)
         avg[k] = 0.5 * (w_[static_cast<std::size_t>(o)][k] + w_[static_cast<std::size_t>(nb)][k]);
       const double r = radius(avg) * face_area_[fi];
-      out[static_cast<std::size_t>(o)] += r;
-      out[static_cast<std::size_t>(nb)] += r;
+      out[static_cast<std::size_t>(o)] += r + viscous_radius(avg, fi, static_cast<std::size_t>(o));
+      out[static_cast<std::size_t>(nb)] += r + viscous_radius(avg, fi, static_cast<std::size_t>(nb));
     } else {
-      out[static_cast<std::size_t>(o)] += radius(w_[static_cast<std::size_t>(o)]) * face_area_[fi];
+      const FlowVector& w = w_[static_cast<std::size_t>(o)];
+      out[static_cast<std::size_t>(o)] += radius(w) * face_area_[fi] + viscous_radius(w, fi, static_cast<std::size_t>(o));
     }
   }
 }
@@ -297,9 +364,40 @@ void FlowResidual::add_jacobian(BlockSparseMatrix& jacobian) const {
       jacobian.add(jacobian.find(o, nb), ar, area);
       jacobian.add(jacobian.find(nb, o), al, -area);
       jacobian.add(jacobian.diagonal(nb), ar, -area);
+      if (options_.model == FlowModel::navier_stokes) {
+        // Thin-layer approximation of the viscous Jacobian: d(F_v)/dU ~ -(mu |S| / (rho |d|)) diag(0, 1, 1, 1,
+        // gamma / Pr) between the two cells (momentum through u = m / rho, energy through T).
+        const Vec3& xo = mesh_.cell_centroids()[static_cast<std::size_t>(o)];
+        const Vec3& xn = mesh_.cell_centroids()[static_cast<std::size_t>(nb)];
+        const double dist = std::sqrt((xn[0] - xo[0]) * (xn[0] - xo[0]) + (xn[1] - xo[1]) * (xn[1] - xo[1]) +
+                                      (xn[2] - xo[2]) * (xn[2] - xo[2]));
+        FlowBlock dv{};
+        const double rho = 0.5 * (wl[0] + wr[0]);
+        const double mu = laminar_viscosity(gas_, 0.5 * (wl[4] / wl[0] + wr[4] / wr[0]) / gas_.gas_constant);
+        const double a = mu / (rho * dist);
+        for (int k = 1; k <= 3; ++k) dv[static_cast<std::size_t>(k * kB + k)] = a;
+        dv[static_cast<std::size_t>(4 * kB + 4)] = a * gamma / gas_.prandtl;
+        jacobian.add(jacobian.diagonal(o), dv, area);
+        jacobian.add(jacobian.find(o, nb), dv, -area);
+        jacobian.add(jacobian.find(nb, o), dv, -area);
+        jacobian.add(jacobian.diagonal(nb), dv, area);
+      }
     } else {
       const FlowVector f0 = face_flux(f, wl, nullptr);
       jacobian.add(jacobian.diagonal(o), derivative(f, wl, nullptr, true, f0), area);
+      const auto b = static_cast<std::size_t>(f - ni);
+      if (options_.model == FlowModel::navier_stokes &&
+          boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])].kind == BoundaryKind::no_slip_wall) {
+        // Wall shear: the thin-layer term with the wall distance of the cell centre.
+        const Vec3& xo = mesh_.cell_centroids()[static_cast<std::size_t>(o)];
+        const Vec3& xf = mesh_.face_centroids()[static_cast<std::size_t>(f)];
+        const Vec3& n = unit_normal_[static_cast<std::size_t>(f)];
+        const double dist = std::abs((xf[0] - xo[0]) * n[0] + (xf[1] - xo[1]) * n[1] + (xf[2] - xo[2]) * n[2]);
+        FlowBlock dv{};
+        const double a = laminar_viscosity(gas_, wl[4] / (wl[0] * gas_.gas_constant)) / (wl[0] * dist);
+        for (int k = 1; k <= 3; ++k) dv[static_cast<std::size_t>(k * kB + k)] = a;
+        jacobian.add(jacobian.diagonal(o), dv, area);
+      }
     }
   }
 }

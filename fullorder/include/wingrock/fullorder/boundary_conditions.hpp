@@ -8,6 +8,9 @@
 //                 no mass crosses the face; wall motion enters through wall_velocity
 //   no_slip_wall  adiabatic viscous wall: ghost velocity 2 v_wall - u (the face velocity is the wall's)
 //   symmetry      a slip wall at rest
+//   prescribed    the whole outside state imposed on the face (Dirichlet; supersonic inflow, and the
+//                 boundaries of manufactured-solution verification, where the viscous terms need data on
+//                 every variable)
 // The overset receptor hook (issue 5) replaces the ghost by the interpolated donor state.
 
 #include <optional>
@@ -19,7 +22,7 @@
 
 namespace wingrock::fullorder {
 
-enum class BoundaryKind { farfield, slip_wall, no_slip_wall, symmetry };
+enum class BoundaryKind { farfield, slip_wall, no_slip_wall, symmetry, prescribed };
 std::string_view to_string(BoundaryKind kind);
 std::optional<BoundaryKind> parse_boundary_kind(std::string_view name);  // the names above
 

@@ -1,5 +1,4 @@
 #pragma once
-// FlowResidual: the finite-volume residual of the (for now inviscid) flow equations on one mesh,
 //   R_c(U) = sum over the faces of c of  F(W_L, W_R, n_f, vn_f) |S_f|     (out of c),  dU_c/dt = -R_c / V_c,
 // with second-order MUSCL reconstruction of primitive variables (least-squares gradients, Venkatakrishnan
 // limiter) or first order. Boundary cells stay second order: a first gradient pass without the boundary
@@ -28,7 +27,10 @@ struct PatchBoundary {
   Vec3 wall_velocity{0.0, 0.0, 0.0};  // m/s, for walls
 };
 
+enum class FlowModel { euler, navier_stokes };
+
 struct SpatialOptions {
+  FlowModel model = FlowModel::euler;  // navier_stokes adds the laminar viscous fluxes (viscous_flux.hpp)
   std::string flux = "roe";  // convective_flux_names()
   ConvectiveFluxOptions flux_options;
   int order = 2;             // 1 or 2

@@ -17,7 +17,9 @@ struct Gas {
   double gas_constant = 287.058;  // J/(kg K), dry air
   double prandtl = 0.72;
   double prandtl_turbulent = 0.9;
-  // Sutherland's law mu(T) = mu_ref (T/T_ref)^1.5 (T_ref + S)/(T + S)
+  // Sutherland's law mu(T) = mu_ref (T/T_ref)^1.5 (T_ref + S)/(T + S), or a constant viscosity when
+  // constant_viscosity > 0 (verification cases)
+  double constant_viscosity = 0.0;  // Pa s; 0 = Sutherland
   double mu_ref = 1.716e-5;  // Pa s
   double t_ref = 273.15;     // K
   double sutherland = 110.4; // K

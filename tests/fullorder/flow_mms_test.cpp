@@ -1,4 +1,5 @@
-// Order of accuracy of the second-order Euler discretisation by the method of manufactured solutions:
+// Order of accuracy of the second-order Euler and laminar Navier-Stokes discretisations by the method of
+// manufactured solutions:
 // the discrete steady state with the exact source is compared with the manufactured solution on three
 // nested meshes (smoothly distorted, non-orthogonal hexahedra), Newton-Krylov to 10 orders on each.
 #include <cmath>
@@ -32,15 +33,17 @@ BlockMeshSpec spec_for(int n, BlockCellShape shape) {
 }
 
 // L2 (volume-weighted) error of the density and the pressure, relative to their reference magnitudes.
-std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const std::string& flux) {
+std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const std::string& flux, double mu) {
   const Mesh mesh = block_mesh(spec_for(n, shape));
-  const Gas gas;
+  Gas gas;
+  gas.constant_viscosity = mu;
   const FlowVector reference = test::manufactured_primitive(0.5, 0.5, kLength);
-  std::vector<PatchBoundary> b = {{"imin", BoundaryKind::farfield}, {"imax", BoundaryKind::farfield},
-                                  {"jmin", BoundaryKind::farfield}, {"jmax", BoundaryKind::farfield},
+  const BoundaryKind outer = mu > 0.0 ? BoundaryKind::prescribed : BoundaryKind::farfield;
+  std::vector<PatchBoundary> b = {{"imin", outer}, {"imax", outer}, {"jmin", outer}, {"jmax", outer},
                                   {"kmin", BoundaryKind::symmetry}, {"kmax", BoundaryKind::symmetry}};
   SpatialOptions options;
   options.flux = flux;
+  options.model = mu > 0.0 ? FlowModel::navier_stokes : FlowModel::euler;
   options.limiter = false;  // smooth solution: the limiter would only clip extrema
   if (shape == BlockCellShape::tetra) options.gradient_stencil = GradientStencil::vertex;
   FlowResidual residual(mesh, gas, reference, b, options);
@@ -53,7 +56,7 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
   std::vector<FlowVector> source, u;
   for (Index c = 0; c < mesh.num_cells(); ++c) {
     const Vec3& x = mesh.cell_centroids()[static_cast<std::size_t>(c)];
-    FlowVector s = test::manufactured_source(x[0], x[1], kLength, gas.gamma);
+    FlowVector s = test::manufactured_source(x[0], x[1], kLength, gas, mu);
     for (double& v : s) v *= mesh.cell_volumes()[static_cast<std::size_t>(c)];
     source.push_back(s);
     u.push_back(conservative_from_primitive(test::manufactured_primitive(x[0], x[1], kLength), gas.gamma));
@@ -64,6 +67,8 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
   pto.cfl_growth = 2.0;
   pto.residual_drop_orders = 10.0;
   pto.max_iterations = 200;
+  pto.gmres_restart = 60;  // the viscous operator at Re ~ 10 needs longer Krylov spaces than the Euler one
+  pto.gmres_max_iterations = 60;
   PseudoTimeSolver solver(residual, pto);
   solver.set_source(source);
   const bool verbose = std::getenv("MMS_VERBOSE") != nullptr;
@@ -98,15 +103,16 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
 struct Case {
   BlockCellShape shape;
   const char* flux;
+  double mu;  // Pa s; 0 = Euler. Roy et al.'s Navier-Stokes case uses mu = 10 (Re ~ 10 on the unit square)
 };
 
-class EulerMms : public ::testing::TestWithParam<Case> {};
+class FlowMms : public ::testing::TestWithParam<Case> {};
 
 // Observed order p = log2(e_h / e_{h/2}) on the two finest levels; the issue requires >= 1.9.
-TEST_P(EulerMms, ObservedOrderIsSecond) {
+TEST_P(FlowMms, ObservedOrderIsSecond) {
   const int levels[3] = {12, 24, 48};
   std::pair<double, double> e[3];
-  for (int i = 0; i < 3; ++i) e[i] = solve_and_measure(levels[i], GetParam().shape, GetParam().flux);
+  for (int i = 0; i < 3; ++i) e[i] = solve_and_measure(levels[i], GetParam().shape, GetParam().flux, GetParam().mu);
   const double p_rho = std::log2(e[1].first / e[2].first), p_p = std::log2(e[1].second / e[2].second);
   std::printf("  observed order: rho %.3f  p %.3f (coarser pair: %.3f, %.3f)\n", p_rho, p_p,
               std::log2(e[0].first / e[1].first), std::log2(e[0].second / e[1].second));
@@ -117,8 +123,9 @@ TEST_P(EulerMms, ObservedOrderIsSecond) {
 // Tetrahedra (vertex stencil) are a documented study, not a ctest case: on the one-cell-thick tetrahedral
 // layer the pressure converges at 1.98 but the density at 1.66 (docs/verification/fullorder.md), and the
 // 14k-cell level takes minutes here.
-INSTANTIATE_TEST_SUITE_P(DistortedMeshes, EulerMms, ::testing::Values(Case{BlockCellShape::hexa, "roe"}),
-                         [](const auto&) { return std::string("hexa"); });
+INSTANTIATE_TEST_SUITE_P(DistortedHexahedra, FlowMms,
+                         ::testing::Values(Case{BlockCellShape::hexa, "roe", 0.0}, Case{BlockCellShape::hexa, "roe", 10.0}),
+                         [](const auto& info) { return std::string(info.param.mu > 0.0 ? "navier_stokes" : "euler"); });
 
 }  // namespace
 }  // namespace wingrock::fullorder
