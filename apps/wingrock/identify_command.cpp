@@ -197,6 +197,7 @@ FitOutcome fit_lag(const std::vector<datasets::Record>& records, const id::Recor
     id::AlphaFit fit;
     fit.alpha = g->alpha;
     fit.solver_summary = "not fitted: every record held out (evaluated with the model interpolated in alpha)";
+    fit.nrmse = kNaN;
     double squares = 0.0, samples = 0.0, ranges = 0.0;
     for (std::size_t i : g->holdout) {
       double range = 0.0;
@@ -528,8 +529,10 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
     for (const id::ParameterEstimate& p : g.parameters)
       context.out << "  " << p.name << " = " << id::format_estimate(p.estimate) << (p.at_bound ? " (at bound)" : "");
     char stats[160];
-    std::snprintf(stats, sizeof stats, "  NRMSE %.4g", g.nrmse);
-    context.out << stats;
+    if (!std::isnan(g.nrmse)) {
+      std::snprintf(stats, sizeof stats, "  NRMSE %.4g", g.nrmse);
+      context.out << stats;
+    }
     if (!std::isnan(g.holdout_nrmse)) {
       std::snprintf(stats, sizeof stats, " (hold-out %.4g)", g.holdout_nrmse);
       context.out << stats;

@@ -355,6 +355,7 @@ EquationErrorResult fit_equation_error(std::span<const datasets::Record> records
       AlphaFit fit;
       fit.alpha = group.alpha;
       fit.solver_summary = "not fitted: every record held out (evaluated with the model interpolated in alpha)";
+      fit.nrmse = kNaN;  // no fit records; aic, bic, ssr stay 0 (the group adds nothing to the totals)
       result.report.groups.push_back(std::move(fit));
       EquationErrorGroupEstimate e;
       e.alpha = group.alpha;

@@ -332,6 +332,7 @@ TEST(EquationErrorFit, HoldOutRecordsAndWholeAlphaGroups) {
   ASSERT_EQ(r.report.groups.size(), 3u);
   const AlphaFit& middle = r.report.groups[1];
   EXPECT_TRUE(middle.parameters.empty());
+  EXPECT_TRUE(std::isnan(middle.nrmse));  // nothing fitted there
   EXPECT_FALSE(r.estimates[1].fitted);
   ASSERT_EQ(middle.records.size(), 2u);
   EXPECT_TRUE(middle.records[0].holdout);
