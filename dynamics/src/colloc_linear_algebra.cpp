@@ -34,12 +34,11 @@ bool IntervalCondensation::factor(const Eigen::MatrixXd& rows, int left, int int
     if (pivot != s)
       for (int j = s; j < c; ++j) std::swap(at(s, j), at(pivot, j));
     const double inverse = 1.0 / at(s, s);
-    double* multipliers = &at(0, s);
+    double* __restrict multipliers = &at(0, s);
     for (int i = s + 1; i < r; ++i) multipliers[i] *= inverse;
     for (int j = s + 1; j < c; ++j) {
-      const double pivot_row = at(s, j);
-      if (pivot_row == 0.0) continue;
-      double* column = &at(0, j);
+      double* __restrict column = &at(0, j);  // distinct from the multiplier column
+      const double pivot_row = column[s];
       for (int i = s + 1; i < r; ++i) column[i] -= multipliers[i] * pivot_row;
     }
   }
@@ -47,11 +46,11 @@ bool IntervalCondensation::factor(const Eigen::MatrixXd& rows, int left, int int
   // elimination = U^{-1} K_top by column-oriented back substitution.
   elimination_ = work_.topRightCorner(k, nb);
   for (int q = 0; q < nb; ++q) {
-    double* x = &elimination_(0, q);
+    double* __restrict x = &elimination_(0, q);
     for (int s = k - 1; s >= 0; --s) {
       const double xs = x[s] / at(s, s);
       x[s] = xs;
-      const double* u = &at(0, s);
+      const double* __restrict u = &at(0, s);
       for (int i = 0; i < s; ++i) x[i] -= u[i] * xs;
     }
   }

@@ -125,42 +125,61 @@ class CollocationProblem {
   void assemble(const Vector& z, const Vector& phase, const Vector& z_ref, const Vector& last_row,
                 double last_value, Vector& residual, bool with_jacobian = true) {
     const int nn = nodes() * n_;
+    const int n = n_, m = m_;
     const double period = z(index_period());
-    Vector lam = lambda_;
-    lam(p_) = z(index_parameter());
+    lam_ = lambda_;
+    lam_(p_) = z(index_parameter());
     const auto u = profile(z);
     residual.resize(size());
     if (with_jacobian) {
       blocks_.resize(ntst_);
       assembled_z_ = z;
     }
-    Vector x(n_), du(n_);
+    x_.resize(n);
+    du_.resize(n);
+    const double* nodes_data = z.data();
+    const int ld = m * n;  // leading dimension of a block (column-major)
     for (int j = 0; j < ntst_; ++j) {
       const double h = mesh_[j + 1] - mesh_[j];
-      Matrix& block = blocks_[j];
-      if (with_jacobian) block.setZero(m_ * n_, (m_ + 1) * n_ + 2);
-      for (int k = 0; k < m_; ++k) {
-        x.setZero();
-        du.setZero();
-        for (int l = 0; l <= m_; ++l) {
-          x += basis_.at_gauss(k, l) * u.col(j * m_ + l);
-          du += basis_.deriv_at_gauss(k, l) * u.col(j * m_ + l);
+      double* block = nullptr;
+      if (with_jacobian) {
+        blocks_[j].resize(ld, (m + 1) * n + 2);  // every entry is written below
+        block = blocks_[j].data();
+      }
+      for (int k = 0; k < m; ++k) {
+        // Collocation polynomial and its derivative at Gauss point k of interval j.
+        x_.setZero();
+        du_.setZero();
+        for (int l = 0; l <= m; ++l) {
+          const double a = basis_.at_gauss(k, l), d = basis_.deriv_at_gauss(k, l);
+          const double* node = nodes_data + static_cast<std::ptrdiff_t>(j * m + l) * n;
+          for (int c = 0; c < n; ++c) {
+            x_[c] += a * node[c];
+            du_[c] += d * node[c];
+          }
         }
-        const int row = (j * m_ + k) * n_;
-        if (!with_jacobian) {
-          system_.rhs(x, lam, f_);
-          residual.segment(row, n_) = du - h * period * f_;
-          continue;
+        const int row = (j * m + k) * n;
+        if (with_jacobian)
+          system_.linearise(x_, lam_, p_, f_, fx_, fl_);
+        else
+          system_.rhs(x_, lam_, f_);
+        for (int c = 0; c < n; ++c) residual(row + c) = du_[c] - h * period * f_[c];
+        if (!with_jacobian) continue;
+        // Rows k n .. k n + n - 1 of the block: D(k, l) I - h T L(k, l) f_x per node l, then -h f and
+        // -h T f_lambda.
+        for (int l = 0; l <= m; ++l) {
+          const double a = -h * period * basis_.at_gauss(k, l), d = basis_.deriv_at_gauss(k, l);
+          for (int cc = 0; cc < n; ++cc) {
+            double* column = block + static_cast<std::ptrdiff_t>(l * n + cc) * ld + k * n;
+            for (int r = 0; r < n; ++r) column[r] = a * fx_(r, cc) + (r == cc ? d : 0.0);
+          }
         }
-        system_.linearise(x, lam, p_, f_, fx_, fl_);
-        residual.segment(row, n_) = du - h * period * f_;
-        for (int l = 0; l <= m_; ++l) {
-          auto b = block.block(k * n_, l * n_, n_, n_);
-          b = (-h * period * basis_.at_gauss(k, l)) * fx_;
-          b.diagonal().array() += basis_.deriv_at_gauss(k, l);
+        double* period_column = block + static_cast<std::ptrdiff_t>((m + 1) * n) * ld + k * n;
+        double* parameter_column = period_column + ld;
+        for (int r = 0; r < n; ++r) {
+          period_column[r] = -h * f_[r];
+          parameter_column[r] = -h * period * fl_[r];
         }
-        block.block(k * n_, (m_ + 1) * n_, n_, 1) = -h * f_;
-        block.block(k * n_, (m_ + 1) * n_ + 1, n_, 1) = -h * period * fl_;
       }
     }
     const int prow = ntst_ * m_ * n_;
@@ -398,6 +417,7 @@ class CollocationProblem {
   std::vector<double> mesh_;
   Vector weights_;
   Vector f_, fl_;  // f and the continued parameter's column of df/dlambda at a collocation point
+  Vector x_, du_, lam_;  // collocation polynomial, its derivative, parameters (assembly scratch)
   Matrix fx_;
   std::vector<Matrix> blocks_;        // per interval: m n x ((m+1) n + 2)
   Matrix dense_rows_;                 // phase and last rows, 2 x size()
