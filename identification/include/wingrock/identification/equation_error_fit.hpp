@@ -18,6 +18,7 @@
 // out (alpha_deg=A) is not fitted: its records are evaluated with the model interpolated in alpha from
 // the fitted groups (its AlphaFit has no parameters, only residuals).
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
