@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 
@@ -181,8 +182,8 @@ TEST(Identify, PolynomialModelKeepsTheHopfPointAndValidatesOnHeldOutRecords) {
 TEST(Identify, LagModelFromNoisyData) {
   // Truth: examples/models/delta80-lag.toml; 0.5 % noise. The lag fit itself is verified in
   // tests/identification/lag_fit_test.cpp; here the command's plumbing: the written model reproduces
-  // tau1 within 10 % and bifurcate finds the wing-rock onset of the truth (24.3 deg between nodes 20,
-  // 25, 30 deg) within 0.5 deg.
+  // tau1 within 10 % and `bifurcate --from 20 --to 30` finds the first Hopf point of the truth model
+  // file (26.03 deg) on the identified one within 0.2 deg (the acceptance; measured 0.04).
   TempDir dir("identify_lag");
   const rom::ModelDefinition truth = rom::load_model_file(std::string(WINGROCK_SOURCE_DIR) + "/examples/models/delta80-lag.toml");
   id::SyntheticNoise noise;
@@ -213,7 +214,8 @@ TEST(Identify, LagModelFromNoisyData) {
   const double truth_hopf = hopf_of(std::string(WINGROCK_SOURCE_DIR) + "/examples/models/delta80-lag.toml", "bt");
   const double fit_hopf = hopf_of(dir / "m.toml", "bf");
   ASSERT_TRUE(std::isfinite(truth_hopf));
-  EXPECT_NEAR(fit_hopf, truth_hopf, 0.5);
+  std::printf("first Hopf alpha: truth %.4f deg, identified lag model %.4f deg\n", truth_hopf, fit_hopf);
+  EXPECT_NEAR(fit_hopf, truth_hopf, 0.2);
   // The held-out record is simulated with the fitted model: its NRMSE is about the noise level
   // (0.5 % of the range; below 1 %).
   for (const auto& rec : j["records"])
