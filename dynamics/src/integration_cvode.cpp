@@ -163,6 +163,9 @@ CvodeIntegrator::CvodeIntegrator(const DynamicalSystem& system, const Integrator
   s.y = N_VNew_Serial(n, s.context);
   if (!s.y) throw std::runtime_error("CVODE setup: N_VNew_Serial failed");
   N_VConst(0.0, s.y);
+  // Fused vector operations (one pass for the linear combinations of RK stages and BDF history);
+  // clones, made by the integrators for their work vectors, inherit the setting.
+  s.check(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");
   s.dense = N_VClone(s.y);
   if (!s.dense) throw std::runtime_error("CVODE setup: N_VClone failed");
   if (options.method == IntegrationMethod::explicit_rk) {
