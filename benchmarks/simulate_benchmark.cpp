@@ -1,7 +1,7 @@
 // A 60 s free-to-roll simulation of the 2-state rig (delta80-demo model, alpha = 23 deg, released from
 // rest at phi0 = 5 deg) with peak events, then attractor classification. Target: < 5 ms.
 // BM_Simulate60s_SimulateDefault is what `wingrock simulate` does by default (ARKODE ERK Dormand-Prince
-// 5(4), rtol 1e-6, atol 1e-9, a sample every duration / 5000); the others are CVODE BDF / Adams and a
+// 5(4), rtol 1e-5, atol 1e-9, a sample every duration / 5000); the others are CVODE BDF / Adams and a
 // tolerance sweep. Baseline in the same run: 60 s of fixed-step RK4 at 1 ms on the same right-hand side
 // (240k rhs calls, no error control), so ratios are meaningful on a loaded machine.
 // Counter amplitude_rel_error: |amplitude / reference - 1| with the reference amplitude from CVODE BDF
@@ -87,10 +87,10 @@ void BM_Simulate60s_BDF_EveryStep(benchmark::State& state) { simulate(state, dyn
 void BM_Simulate60s_Adams_Output10ms(benchmark::State& state) {
   simulate(state, dynamics::IntegrationMethod::adams, 0.01);
 }
-// The default of `wingrock simulate`: ARKODE explicit Dormand-Prince 5(4) at rtol 1e-6, atol 1e-9, a
+// The default of `wingrock simulate`: ARKODE explicit Dormand-Prince 5(4) at rtol 1e-5, atol 1e-9, a
 // sample every 60 s / 5000 = 12 ms.
 void BM_Simulate60s_SimulateDefault(benchmark::State& state) {
-  simulate(state, dynamics::IntegrationMethod::explicit_rk, 60.0 / 5000.0, 1e-6, 1e-9);
+  simulate(state, dynamics::IntegrationMethod::explicit_rk, 60.0 / 5000.0, 1e-5, 1e-9);
 }
 BENCHMARK(BM_Simulate60s_SimulateDefault)->Unit(benchmark::kMillisecond);
 // ERK tolerance sweep: arg = -log10 rtol, atol = rtol / 1000, a sample every 10 ms.

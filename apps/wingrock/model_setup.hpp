@@ -38,12 +38,12 @@ struct GridRange {
 GridRange parse_grid_range(const std::string& text, const std::string& option);
 
 // Integrator settings shared by simulate and basins, declared once with their defaults and help.
-// Default: ARKODE's explicit Dormand-Prince 5(4) at rtol 1e-6 — a 60 s rig run in a few ms, its cycle
-// amplitude within ~1e-6 relative of an rtol-1e-11 BDF reference (docs/commands/simulate.md); use
+// Default: ARKODE's explicit Dormand-Prince 5(4) at rtol 1e-5 — a 60 s rig run in ~3 ms, its cycle
+// amplitude within 3e-6 relative of an rtol-1e-11 BDF reference (docs/commands/simulate.md); use
 // --method bdf for stiff models (e.g. a lag model with a very small time constant).
 struct IntegratorSettings {
   std::string method = "erk";
-  double relative_tolerance = 1e-6;
+  double relative_tolerance = 1e-5;
   double absolute_tolerance = 1e-9;
   double max_step = 0.0;  // s, 0 = no limit
   void add_options(CLI::App& app);
