@@ -73,11 +73,8 @@ ceres::LossFunction* make_loss(const std::string& name, double scale) {
   return nullptr;  // unreachable after validate()
 }
 
-// A record's residual statistics, with the Cl range its NRMSE divides by (kept for pooling, which
-// cannot recover the range from rms / nrmse when the residual is exactly zero).
-struct Residual : RecordResidual {
-  double range = 0.0;
-};
+// A record's residual statistics, with the Cl range its NRMSE divides by (RecordResidual::range).
+using Residual = RecordResidual;
 
 Residual residual_of(const RecordSamples& s, const std::vector<double>& model_cl, bool holdout) {
   Residual r;

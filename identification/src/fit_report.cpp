@@ -17,13 +17,16 @@ std::string alpha_prefix(double alpha) {
 }
 
 // Pools sum of squared residuals and ranges into one NRMSE: sqrt(sum n_i rms_i^2 / sum n_i) over the
-// mean range, each record's range recovered as rms / nrmse.
+// sample-weighted mean range (each record's own, else recovered as rms / nrmse).
 double pooled_nrmse(const std::vector<const RecordResidual*>& records) {
   double squares = 0.0, samples = 0.0, ranges = 0.0;
   for (const RecordResidual* r : records) {
     squares += r->rms * r->rms * static_cast<double>(r->samples);
     samples += static_cast<double>(r->samples);
-    if (r->nrmse > 0.0) ranges += (r->rms / r->nrmse) * static_cast<double>(r->samples);
+    if (r->range > 0.0)
+      ranges += r->range * static_cast<double>(r->samples);
+    else if (r->nrmse > 0.0)
+      ranges += (r->rms / r->nrmse) * static_cast<double>(r->samples);
   }
   if (samples == 0.0 || ranges == 0.0) return kNaN;
   return std::sqrt(squares / samples) / (ranges / samples);

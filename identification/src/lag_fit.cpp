@@ -378,8 +378,8 @@ RecordResidual residual_of(const std::string& name, const std::vector<double>& m
   double sum = 0.0;
   for (std::size_t k = 0; k < data.size(); ++k) sum += (model[k] - data[k]) * (model[k] - data[k]);
   r.rms = std::sqrt(sum / static_cast<double>(data.size()));
-  const double range = data_range(data);
-  r.nrmse = range > 0.0 ? r.rms / range : kNaN;
+  r.range = data_range(data);
+  r.nrmse = r.range > 0.0 ? r.rms / r.range : kNaN;
   r.holdout = holdout;
   return r;
 }
@@ -391,7 +391,7 @@ double pooled(const std::vector<RecordResidual>& records, bool holdout) {
     if (r.holdout != holdout) continue;
     squares += r.rms * r.rms * static_cast<double>(r.samples);
     samples += static_cast<double>(r.samples);
-    if (r.nrmse > 0.0) ranges += (r.rms / r.nrmse) * static_cast<double>(r.samples);
+    ranges += r.range * static_cast<double>(r.samples);
   }
   if (samples == 0.0 || ranges == 0.0) return kNaN;
   return std::sqrt(squares / samples) / (ranges / samples);

@@ -40,6 +40,17 @@ AlphaFit two_parameter_fit(double correlation, double relative_std) {
   return fit;
 }
 
+// A perfect fit (rms 0) still pools to NRMSE 0 when the records carry their range.
+TEST(FitReport, PerfectFitPoolsToZeroWithRecordedRanges) {
+  FitReport report;
+  AlphaFit g;
+  RecordResidual r{"exact", 100, 0.0, 0.0, false};
+  r.range = 0.4;
+  g.records = {r};
+  report.groups = {g};
+  EXPECT_EQ(report.nrmse(), 0.0);
+}
+
 TEST(Identifiability, FlagsCorrelatedAndPoorlyDeterminedParameters) {
   AlphaFit separable = two_parameter_fit(0.3, 0.01);
   append_identifiability_warnings(separable);

@@ -6,7 +6,7 @@
 // Statistics, per group with n observations, k free parameters and residual sum of squares SSR:
 //   sigma^2 = SSR / (n - k)                      residual variance (covariance is scaled by it)
 //   AIC = n ln(SSR / n) + 2 k,  BIC = n ln(SSR / n) + k ln n
-//   NRMSE of a record = rms(model - data) / (max(data) - min(data))
+//   NRMSE of a record = rms(model - data) / (max(data) - min(data))   (RecordResidual::range)
 // Report totals sum AIC and BIC over groups (independent data) and pool NRMSE over all samples.
 
 #include <cstddef>
@@ -34,6 +34,8 @@ struct RecordResidual {
   double rms = 0.0;
   double nrmse = 0.0;
   bool holdout = false;  // not used in the fit
+  double range = 0.0;    // max(data) - min(data), the NRMSE denominator; 0 = not recorded (pooling then
+                         // recovers it as rms / nrmse, which fails for a residual exactly zero)
 };
 
 struct AlphaFit {
