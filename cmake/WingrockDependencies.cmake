@@ -20,6 +20,8 @@ wingrock_require(nlohmann_json nlohmann-json3-dev)
 # Identification: nonlinear least squares (automatic derivatives, covariance) and global search.
 wingrock_require(Ceres libceres-dev 2.1)
 wingrock_require(NLopt libnlopt-dev 2.7)
+# Meshes and flow solutions exchanged with Pointwise, Gmsh, Centaur and ParaView.
+wingrock_require(CGNS libcgns-dev)
 wingrock_require(OpenMP "libgomp1 (part of g++)")
 if(WINGROCK_BUILD_TESTS)
   wingrock_require(GTest libgtest-dev)

@@ -1,0 +1,265 @@
+#include "wingrock/fullorder/cgns_io.hpp"
+
+#include <cgnslib.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <system_error>
+
+#include "wingrock/datasets/result_writer.hpp"
+
+namespace wingrock::fullorder {
+
+namespace {
+
+class CgnsFile {
+ public:
+  CgnsFile(const std::filesystem::path& path, int mode) : path_(path) {
+    check(cg_open(path.c_str(), mode, &fn_), "cg_open");
+  }
+  ~CgnsFile() {
+    if (fn_ >= 0) cg_close(fn_);
+  }
+  CgnsFile(const CgnsFile&) = delete;
+  CgnsFile& operator=(const CgnsFile&) = delete;
+  void close() {
+    const int fn = fn_;
+    fn_ = -1;
+    check(cg_close(fn), "cg_close");
+  }
+  int id() const { return fn_; }
+  void check(int status, const char* call) const {
+    if (status != CG_OK) throw MeshError(path_.string() + ": CGNS " + call + " failed: " + cg_get_error());
+  }
+  [[noreturn]] void fail(const std::string& message) const { throw MeshError(path_.string() + ": " + message); }
+
+ private:
+  std::filesystem::path path_;
+  int fn_ = -1;
+};
+
+CGNS_ENUMT(ElementType_t) cgns_type(CellType t) {
+  switch (t) {
+    case CellType::tetra: return CGNS_ENUMV(TETRA_4);
+    case CellType::pyramid: return CGNS_ENUMV(PYRA_5);
+    case CellType::prism: return CGNS_ENUMV(PENTA_6);
+    case CellType::hexa: return CGNS_ENUMV(HEXA_8);
+  }
+  return CGNS_ENUMV(ElementTypeNull);
+}
+
+}  // namespace
+
+void write_cgns(const std::filesystem::path& path, const Mesh& mesh, const std::vector<CellField>& solution) {
+  for (const CellField& field : solution)
+    if (field.values.size() != static_cast<std::size_t>(mesh.num_cells()))
+      throw MeshError(path.string() + ": field '" + field.name + "' needs one value per cell");
+  const std::filesystem::path temporary = datasets::temporary_sibling(path);
+  try {
+    CgnsFile file(temporary, CG_MODE_WRITE);
+    const int fn = file.id();
+    int base = 0, zone = 0;
+    file.check(cg_base_write(fn, "Base", 3, 3, &base), "cg_base_write");
+    cgsize_t size[3] = {mesh.num_nodes(), mesh.num_cells(), 0};
+    file.check(cg_zone_write(fn, base, "Zone", size, CGNS_ENUMV(Unstructured), &zone), "cg_zone_write");
+    const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+    for (int d = 0; d < 3; ++d) {
+      std::vector<double> x;
+      x.reserve(static_cast<std::size_t>(mesh.num_nodes()));
+      for (const Vec3& node : mesh.nodes()) x.push_back(node[static_cast<std::size_t>(d)]);
+      int coord = 0;
+      file.check(cg_coord_write(fn, base, zone, CGNS_ENUMV(RealDouble), names[d], x.data(), &coord), "cg_coord_write");
+    }
+    // Cells, one section per type in cell order runs: element numbers must follow the mesh's cell order,
+    // so a type change starts a new section.
+    cgsize_t next = 1;
+    Index c = 0;
+    int section_count = 0;
+    while (c < mesh.num_cells()) {
+      const CellType type = mesh.cell_type(c);
+      std::vector<cgsize_t> connectivity;
+      Index end = c;
+      while (end < mesh.num_cells() && mesh.cell_type(end) == type) {
+        for (Index n : mesh.cell_nodes(end)) connectivity.push_back(n + 1);
+        ++end;
+      }
+      const std::string name = std::string("Cells_") + to_string(type) + "_" + std::to_string(++section_count);
+      int section = 0;
+      file.check(cg_section_write(fn, base, zone, name.c_str(), cgns_type(type), next, next + (end - c) - 1, 0,
+                                  connectivity.data(), &section),
+                 "cg_section_write");
+      next += end - c;
+      c = end;
+    }
+    // Boundary patches.
+    for (const BoundaryPatch& patch : mesh.patches()) {
+      std::vector<cgsize_t> elements;
+      for (int nodes : {3, 4}) {
+        std::vector<cgsize_t> connectivity;
+        cgsize_t count = 0;
+        for (Index f = patch.first_face; f < patch.first_face + patch.num_faces; ++f) {
+          const auto fn_nodes = mesh.face_nodes(f);
+          if (static_cast<int>(fn_nodes.size()) != nodes) continue;
+          for (Index n : fn_nodes) connectivity.push_back(n + 1);
+          ++count;
+        }
+        if (count == 0) continue;
+        bool both = false;
+        for (Index f = patch.first_face; f < patch.first_face + patch.num_faces; ++f)
+          both = both || static_cast<int>(mesh.face_nodes(f).size()) != nodes;
+        const std::string name = both ? patch.name + (nodes == 3 ? "_tri" : "_quad") : patch.name;
+        int section = 0;
+        file.check(cg_section_write(fn, base, zone, name.c_str(), nodes == 3 ? CGNS_ENUMV(TRI_3) : CGNS_ENUMV(QUAD_4),
+                                    next, next + count - 1, 0, connectivity.data(), &section),
+                   "cg_section_write");
+        for (cgsize_t e = next; e < next + count; ++e) elements.push_back(e);
+        next += count;
+      }
+      int bc = 0;
+      file.check(cg_boco_write(fn, base, zone, patch.name.c_str(), CGNS_ENUMV(BCTypeUserDefined), CGNS_ENUMV(PointList),
+                               static_cast<cgsize_t>(elements.size()), elements.data(), &bc),
+                 "cg_boco_write");
+      file.check(cg_boco_gridlocation_write(fn, base, zone, bc, CGNS_ENUMV(FaceCenter)), "cg_boco_gridlocation_write");
+    }
+    if (!solution.empty()) {
+      int sol = 0;
+      file.check(cg_sol_write(fn, base, zone, "FlowSolution", CGNS_ENUMV(CellCenter), &sol), "cg_sol_write");
+      for (const CellField& field : solution) {
+        int id = 0;
+        file.check(cg_field_write(fn, base, zone, sol, CGNS_ENUMV(RealDouble), field.name.c_str(), field.values.data(), &id),
+                   "cg_field_write");
+      }
+    }
+    file.close();
+    std::filesystem::rename(temporary, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+}
+
+Mesh read_cgns(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw MeshError(path.string() + ": no such file");
+  CgnsFile file(path, CG_MODE_READ);
+  const int fn = file.id();
+  int bases = 0;
+  file.check(cg_nbases(fn, &bases), "cg_nbases");
+  if (bases < 1) file.fail("no CGNS base");
+  const int base = 1;
+  int zones = 0;
+  file.check(cg_nzones(fn, base, &zones), "cg_nzones");
+  int zone = 0;
+  for (int z = 1; z <= zones && zone == 0; ++z) {
+    CGNS_ENUMT(ZoneType_t) type;
+    file.check(cg_zone_type(fn, base, z, &type), "cg_zone_type");
+    if (type == CGNS_ENUMV(Unstructured)) zone = z;
+  }
+  if (zone == 0) file.fail("no unstructured zone in the first base (structured zones are not read)");
+  char zone_name[33];
+  cgsize_t size[3];
+  file.check(cg_zone_read(fn, base, zone, zone_name, size), "cg_zone_read");
+  const cgsize_t num_nodes = size[0];
+  std::vector<Vec3> nodes(static_cast<std::size_t>(num_nodes));
+  const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+  for (int d = 0; d < 3; ++d) {
+    std::vector<double> x(static_cast<std::size_t>(num_nodes));
+    cgsize_t lo = 1, hi = num_nodes;
+    file.check(cg_coord_read(fn, base, zone, names[d], CGNS_ENUMV(RealDouble), &lo, &hi, x.data()), "cg_coord_read");
+    for (cgsize_t i = 0; i < num_nodes; ++i) nodes[static_cast<std::size_t>(i)][static_cast<std::size_t>(d)] = x[static_cast<std::size_t>(i)];
+  }
+
+  struct Element {
+    CGNS_ENUMT(ElementType_t) type;
+    std::vector<Index> nodes;
+  };
+  std::map<cgsize_t, Element> faces;              // element number -> boundary face
+  std::map<cgsize_t, std::string> face_section;    // element number -> section name
+  std::vector<std::pair<CellType, std::vector<Index>>> cells;
+  int sections = 0;
+  file.check(cg_nsections(fn, base, zone, &sections), "cg_nsections");
+  for (int s = 1; s <= sections; ++s) {
+    char name[33];
+    CGNS_ENUMT(ElementType_t) type;
+    cgsize_t start = 0, end = 0;
+    int nbndry = 0, parent = 0;
+    file.check(cg_section_read(fn, base, zone, s, name, &type, &start, &end, &nbndry, &parent), "cg_section_read");
+    cgsize_t data_size = 0;
+    file.check(cg_ElementDataSize(fn, base, zone, s, &data_size), "cg_ElementDataSize");
+    std::vector<cgsize_t> data(static_cast<std::size_t>(data_size));
+    file.check(cg_elements_read(fn, base, zone, s, data.data(), nullptr), "cg_elements_read");
+    std::size_t k = 0;
+    for (cgsize_t e = start; e <= end; ++e) {
+      CGNS_ENUMT(ElementType_t) et = type;
+      if (type == CGNS_ENUMV(MIXED)) et = static_cast<CGNS_ENUMT(ElementType_t)>(data[k++]);
+      int npe = 0;
+      file.check(cg_npe(et, &npe), "cg_npe");
+      std::vector<Index> en;
+      for (int i = 0; i < npe; ++i) en.push_back(static_cast<Index>(data[k++] - 1));
+      switch (et) {
+        case CGNS_ENUMV(TETRA_4): cells.push_back({CellType::tetra, en}); break;
+        case CGNS_ENUMV(PYRA_5): cells.push_back({CellType::pyramid, en}); break;
+        case CGNS_ENUMV(PENTA_6): cells.push_back({CellType::prism, en}); break;
+        case CGNS_ENUMV(HEXA_8): cells.push_back({CellType::hexa, en}); break;
+        case CGNS_ENUMV(TRI_3):
+        case CGNS_ENUMV(QUAD_4):
+          faces[e] = {et, en};
+          face_section[e] = name;
+          break;
+        default:
+          file.fail(std::string("section '") + name + "': element type " + ElementTypeName[et] +
+                    " is not supported (linear TETRA_4, PYRA_5, PENTA_6, HEXA_8, TRI_3, QUAD_4)");
+      }
+    }
+  }
+  if (cells.empty()) file.fail("no volume elements");
+
+  // Patches from ZoneBC, then section names for faces no BC covers.
+  std::map<cgsize_t, std::string> face_patch;
+  int bcs = 0;
+  file.check(cg_nbocos(fn, base, zone, &bcs), "cg_nbocos");
+  for (int b = 1; b <= bcs; ++b) {
+    char name[33];
+    CGNS_ENUMT(BCType_t) bctype;
+    CGNS_ENUMT(PointSetType_t) ptset;
+    cgsize_t npnts = 0, normal_list_size = 0;
+    int normal_index[3], ndataset = 0;
+    CGNS_ENUMT(DataType_t) normal_type;
+    file.check(cg_boco_info(fn, base, zone, b, name, &bctype, &ptset, &npnts, normal_index, &normal_list_size,
+                            &normal_type, &ndataset),
+               "cg_boco_info");
+    std::vector<cgsize_t> points(static_cast<std::size_t>(npnts));
+    file.check(cg_boco_read(fn, base, zone, b, points.data(), nullptr), "cg_boco_read");
+    CGNS_ENUMT(GridLocation_t) location;
+    file.check(cg_boco_gridlocation_read(fn, base, zone, b, &location), "cg_boco_gridlocation_read");
+    std::vector<cgsize_t> list;
+    if (ptset == CGNS_ENUMV(PointRange) || ptset == CGNS_ENUMV(ElementRange)) {
+      for (cgsize_t e = points[0]; e <= points[1]; ++e) list.push_back(e);
+    } else {
+      list = points;
+    }
+    if (location == CGNS_ENUMV(Vertex)) {
+      const std::set<Index> set_nodes(list.begin(), list.end());
+      for (const auto& [e, face] : faces)
+        if (std::all_of(face.nodes.begin(), face.nodes.end(), [&](Index n) { return set_nodes.count(n + 1) > 0; }))
+          face_patch[e] = name;
+    } else {
+      for (cgsize_t e : list)
+        if (faces.count(e)) face_patch[e] = name;
+    }
+  }
+  MeshBuilder builder(std::move(nodes));
+  for (const auto& [type, en] : cells) builder.add_cell(type, en);
+  for (const auto& [e, face] : faces) {
+    const auto it = face_patch.find(e);
+    builder.add_boundary_face(face.nodes, it != face_patch.end() ? it->second : face_section[e]);
+  }
+  try {
+    return std::move(builder).build();
+  } catch (const MeshError& error) {
+    file.fail(error.what());
+  }
+}
+
+}  // namespace wingrock::fullorder

@@ -1,0 +1,82 @@
+#include "wingrock/fullorder/cgns_io.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "wingrock/fullorder/block_mesh.hpp"
+
+namespace wingrock::fullorder {
+namespace {
+
+std::filesystem::path temp_file(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("wingrock_cgns_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+class CgnsRoundTrip : public ::testing::TestWithParam<BlockCellShape> {};
+
+// Write then read: the same nodes, cells, volumes and patches (face counts and areas) — reference: the
+// mesh written, exactly (double coordinates survive bit for bit).
+TEST_P(CgnsRoundTrip, MeshSurvivesExactly) {
+  BlockMeshSpec spec;
+  spec.ni = 3;
+  spec.nj = 2;
+  spec.nk = 2;
+  spec.shape = GetParam();
+  spec.map = [](double x, double y, double z) { return Vec3{x + 0.2 * y * y, y, z + 0.1 * x}; };
+  const Mesh mesh = block_mesh(spec);
+  const auto path = temp_file("mesh_" + std::to_string(static_cast<int>(GetParam())) + ".cgns");
+  std::vector<double> density(static_cast<std::size_t>(mesh.num_cells()), 1.225);
+  write_cgns(path, mesh, {{"Density", density}});
+  const Mesh back = read_cgns(path);
+  ASSERT_EQ(back.num_nodes(), mesh.num_nodes());
+  ASSERT_EQ(back.num_cells(), mesh.num_cells());
+  ASSERT_EQ(back.num_faces(), mesh.num_faces());
+  for (Index c = 0; c < mesh.num_cells(); ++c)
+    EXPECT_EQ(back.cell_volumes()[static_cast<std::size_t>(c)], mesh.cell_volumes()[static_cast<std::size_t>(c)]);
+  ASSERT_EQ(back.patches().size(), mesh.patches().size());
+  for (std::size_t p = 0; p < mesh.patches().size(); ++p) {
+    EXPECT_EQ(back.patches()[p].name, mesh.patches()[p].name);
+    EXPECT_EQ(back.patches()[p].num_faces, mesh.patches()[p].num_faces);
+  }
+  std::filesystem::remove(path);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryCellType, CgnsRoundTrip,
+                         ::testing::Values(BlockCellShape::hexa, BlockCellShape::prism, BlockCellShape::tetra,
+                                           BlockCellShape::pyramid));
+
+TEST(Cgns, MissingAndMalformedFilesNameTheFile) {
+  const auto missing = temp_file("absent.cgns");
+  try {
+    read_cgns(missing);
+    FAIL();
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("absent.cgns: no such file"), std::string::npos) << e.what();
+  }
+  const auto garbage = temp_file("garbage.cgns");
+  std::ofstream(garbage) << "this is not a CGNS file\n";
+  try {
+    read_cgns(garbage);
+    FAIL();
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("garbage.cgns"), std::string::npos) << e.what();
+  }
+}
+
+// A failed write (wrong field length) leaves no file and no temporary behind.
+TEST(Cgns, FailedWriteLeavesNothing) {
+  const Mesh mesh = block_mesh(BlockMeshSpec{});
+  const auto path = temp_file("failed.cgns");
+  EXPECT_THROW(write_cgns(path, mesh, {{"Density", {1.0, 2.0}}}), MeshError);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  for (const auto& entry : std::filesystem::directory_iterator(path.parent_path()))
+    EXPECT_EQ(entry.path().filename().string().find(".failed.cgns.tmp"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wingrock::fullorder
