@@ -103,7 +103,15 @@ Mesh block_mesh(const BlockMeshSpec& s) {
       std::vector<Index> fn;
       for (int l : local) fn.push_back(cn[static_cast<std::size_t>(l)]);
       const int side = block_side(s, fn, lattice);
-      if (side >= 0) builder.add_boundary_face(fn, s.patch_names[static_cast<std::size_t>(side)]);
+      if (side < 0) continue;
+      std::string patch = s.patch_names[static_cast<std::size_t>(side)];
+      if (s.patch_of_face) {
+        Vec3 centre{0.0, 0.0, 0.0};
+        for (Index n : fn)
+          for (int d = 0; d < 3; ++d) centre[d] += nodes[static_cast<std::size_t>(n)][d] / static_cast<double>(fn.size());
+        if (std::string custom = s.patch_of_face(side, centre); !custom.empty()) patch = std::move(custom);
+      }
+      builder.add_boundary_face(fn, patch);
     }
   }
   return std::move(builder).build();

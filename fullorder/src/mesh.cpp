@@ -308,6 +308,7 @@ Mesh MeshBuilder::build() && {
     Index count = 0;
     for (std::size_t f = 0; f < faces.size(); ++f)
       if (face_patch[f] == static_cast<int>(p)) ++count;
+    if (count == 0) continue;  // declared but unused (e.g. a block side split into other patches)
     mesh.patches_.push_back({patch_names[p], first, count});
     first += count;
   }

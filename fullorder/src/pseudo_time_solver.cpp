@@ -38,9 +38,13 @@ void PseudoTimeSolver::set_source(std::vector<FlowVector> integrated_source) {
 
 namespace {
 
-double density_norm(std::span<const FlowVector> r) {
+// L2 norm over all equations, each scaled by its free-stream flux magnitude (rho c, rho c^2, rho c^3 with
+// the free-stream sound speed), so a start whose density residual happens to vanish (uniform flow past a
+// wall) is still measured by its momentum and energy residuals.
+double scaled_norm(std::span<const FlowVector> r, const FlowVector& scale) {
   double sum = 0.0;
-  for (const FlowVector& v : r) sum += v[0] * v[0];
+  for (const FlowVector& v : r)
+    for (int k = 0; k < kFlowVariables; ++k) sum += (v[k] / scale[k]) * (v[k] / scale[k]);
   return std::sqrt(sum);
 }
 
@@ -58,12 +62,16 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
   const Eigen::Index n = static_cast<Eigen::Index>(nc) * kFlowVariables;
   Eigen::VectorXd rhs(n), du(n);
 
+  const FlowVector& w_inf = residual_.free_stream();
+  const double c_inf = sound_speed(w_inf, residual_.gas().gamma);
+  const FlowVector scale{w_inf[0] * c_inf, w_inf[0] * c_inf * c_inf, w_inf[0] * c_inf * c_inf, w_inf[0] * c_inf * c_inf,
+                         w_inf[0] * c_inf * c_inf * c_inf};
   auto evaluate = [&](std::span<const FlowVector> state) {
     residual_.evaluate(state, r);
     if (!source_.empty())
       for (std::size_t c = 0; c < r.size(); ++c)
         for (int k = 0; k < kFlowVariables; ++k) r[c][k] -= source_[c][k];
-    return density_norm(r);
+    return scaled_norm(r, scale);
   };
 
   PseudoTimeResult result;
@@ -134,18 +142,25 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
     report.cfl = cfl;
     report.linear_iterations = static_cast<int>(gmres.iterations());
     bool accepted = du.allFinite();
+    if (!accepted) report.reason = "the linear solve returned a non-finite update";
     if (accepted) {
       for (Index c = 0; c < nc; ++c)
         for (int k = 0; k < kFlowVariables; ++k) u[static_cast<std::size_t>(c)][k] += du[c * kFlowVariables + k];
       try {
         const double next = evaluate(u);
         accepted = std::isfinite(next) && next < 1e3 * std::max(current, first);
+        if (!accepted) report.reason = "the residual grew to " + std::to_string(next);
         if (accepted) {
-          cfl = next < current ? std::min(cfl * options_.cfl_growth, options_.cfl_max) : cfl;
+          // Grow the CFL only while the residual falls and the linear solve reached its tolerance: a
+          // larger step than the preconditioned Krylov solver can resolve only wastes iterations.
+          const bool linear_converged = gmres.error() <= options_.gmres_tolerance;
+          if (next < current && linear_converged) cfl = std::min(cfl * options_.cfl_growth, options_.cfl_max);
+          else if (!linear_converged) cfl = std::max(cfl / std::sqrt(options_.cfl_growth), options_.cfl_start);
           current = next;
         }
-      } catch (const std::domain_error&) {
+      } catch (const std::domain_error& e) {
         accepted = false;
+        report.reason = e.what();
       }
     }
     if (accepted) {
@@ -170,7 +185,7 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
     }
     if (backoffs >= options_.max_backoffs) {
       result.stop_reason = "diverged: " + std::to_string(backoffs) +
-                           " rejected updates in a row; the last good state is kept";
+                           " rejected updates in a row (last: " + report.reason + "); the last good state is kept";
       return result;
     }
     if (report.drop_orders >= options_.residual_drop_orders) {

@@ -24,6 +24,9 @@ struct BlockMeshSpec {
   std::function<Vec3(double, double, double)> map = [](double x, double y, double z) { return Vec3{x, y, z}; };
   BlockCellShape shape = BlockCellShape::hexa;
   std::array<std::string, 6> patch_names{"imin", "imax", "jmin", "jmax", "kmin", "kmax"};
+  // Optional: the patch of a boundary face from its side (0..5 as above) and centroid, for sides split
+  // into several patches (e.g. symmetry ahead of a plate, wall along it). Empty result = patch_names[side].
+  std::function<std::string(int side, const Vec3& centroid)> patch_of_face;
   std::string validate() const;  // empty when valid
 };
 

@@ -97,6 +97,7 @@ class MeshBuilder {
   explicit MeshBuilder(std::vector<Vec3> nodes);
   Index add_cell(CellType type, std::span<const Index> nodes);  // CGNS node order
   // Fixes the position of a patch in Mesh::patches(); patches not declared follow in order of first use.
+  // A declared patch that receives no face is left out.
   void declare_patch(const std::string& patch);
   // Declares the boundary face with these nodes (any order, any rotation) as part of `patch`.
   void add_boundary_face(std::span<const Index> nodes, const std::string& patch);

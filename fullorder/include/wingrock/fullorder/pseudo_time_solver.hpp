@@ -26,7 +26,7 @@ struct PseudoTimeOptions {
   double cfl_backoff = 0.2;         // CFL factor after a rejected update
   int max_backoffs = 8;             // rejected updates in a row before stopping
   int max_iterations = 1000;
-  double residual_drop_orders = 8.0;  // convergence: log10(|R|_0 / |R|) reached (density residual)
+  double residual_drop_orders = 8.0;  // convergence: log10(|R|_0 / |R|) reached (scaled residual, below)
   int gmres_restart = 30;
   int gmres_max_iterations = 30;
   double gmres_tolerance = 1e-2;    // relative (preconditioned) residual of each linear solve
@@ -36,11 +36,12 @@ struct PseudoTimeOptions {
 
 struct IterationReport {
   int iteration = 0;
-  double residual = 0.0;     // L2 norm of the density residual, kg/s
+  double residual = 0.0;     // L2 norm of all equations, each over its free-stream flux (rho c, rho c^2, rho c^3) in m^2
   double drop_orders = 0.0;  // log10(first / current)
   double cfl = 0.0;
   int linear_iterations = 0;
   bool rejected = false;     // this update was rejected and the CFL cut
+  std::string reason;        // why it was rejected
 };
 
 struct PseudoTimeResult {
