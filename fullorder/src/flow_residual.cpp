@@ -102,6 +102,10 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
   face_flux_.resize(static_cast<std::size_t>(nf));
 }
 
+const FlowVector& FlowResidual::outside_state(std::size_t boundary_face) const {
+  return farfield_outside_.empty() ? free_stream_ : farfield_outside_[boundary_face];
+}
+
 void FlowResidual::set_farfield_states(std::vector<FlowVector> outside) {
   if (!outside.empty() && outside.size() != boundary_face_.size())
     throw std::invalid_argument("set_farfield_states: one state per boundary face expected");
@@ -132,9 +136,6 @@ bool physical(const FlowVector& w) { return w[0] > 0.0 && w[4] > 0.0 && std::isf
 }  // namespace
 
 void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<FlowVector> residual) {
-  auto outside = [this](std::size_t b) -> const FlowVector& {
-    return farfield_outside_.empty() ? free_stream_ : farfield_outside_[b];
-  };
   const Index nc = mesh_.num_cells(), nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
   const double gamma = gas_.gamma;
   for (Index c = 0; c < nc; ++c) {
@@ -150,7 +151,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
   for (Index f = ni; f < nf; ++f) {
     const auto b = static_cast<std::size_t>(f - ni);
     boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])],
-                                       w_[static_cast<std::size_t>(mesh_.face_owner(f))], outside(b),
+                                       w_[static_cast<std::size_t>(mesh_.face_owner(f))], outside_state(b),
                                        unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma)
                             .face;
   }
@@ -171,7 +172,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
       for (int k = 0; k < kFlowVariables; ++k)
         for (int d = 0; d < 3; ++d) wf[k] += grad_[o][k][d] * (xf[d] - centres[o][d]);
       if (!physical(wf)) continue;
-      boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wf, outside(b),
+      boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wf, outside_state(b),
                                          unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma)
                               .face;
     }
@@ -251,7 +252,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
       wr = reconstruct(mesh_.face_neighbour(f), f);
     } else {
       const auto b = static_cast<std::size_t>(f - ni);
-      wr = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside(b), n, vn_[fi],
+      wr = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside_state(b), n, vn_[fi],
                           gamma)
                .ghost;
     }
@@ -280,18 +281,18 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
 void FlowResidual::spectral_radii(std::span<double> out) const {
   const Index nc = mesh_.num_cells(), nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
   for (Index c = 0; c < nc; ++c) out[static_cast<std::size_t>(c)] = 0.0;
+  // Viscous spectral radius (Blazek eq. 6.21): max(4/3, gamma/Pr) mu / rho |S|^2 / V.
+  auto viscous_radius = [&](const FlowVector& w, std::size_t face, std::size_t cell) {
+    if (options_.model != FlowModel::navier_stokes) return 0.0;
+    const double mu = laminar_viscosity(gas_, w[4] / (w[0] * gas_.gas_constant));
+    return std::max(4.0 / 3.0, gas_.gamma / gas_.prandtl) * mu / w[0] * face_area_[face] * face_area_[face] /
+           mesh_.cell_volumes()[cell];
+  };
   for (Index f = 0; f < nf; ++f) {
     const auto fi = static_cast<std::size_t>(f);
     const Vec3& n = unit_normal_[fi];
     auto radius = [&](const FlowVector& w) {
       return std::abs(w[1] * n[0] + w[2] * n[1] + w[3] * n[2] - vn_[fi]) + sound_speed(w, gas_.gamma);
-    };
-    // Viscous spectral radius (Blazek eq. 6.21): max(4/3, gamma/Pr) mu / rho |S|^2 / V.
-    auto viscous_radius = [&](const FlowVector& w, std::size_t face, std::size_t cell) {
-      if (options_.model != FlowModel::navier_stokes) return 0.0;
-      const double mu = laminar_viscosity(gas_, w[4] / (w[0] * gas_.gas_constant));
-      return std::max(4.0 / 3.0, gas_.gamma / gas_.prandtl) * mu / w[0] * face_area_[face] * face_area_[face] /
-             mesh_.cell_volumes()[cell];
     };
     const Index o = mesh_.face_owner(f);
     if (f < ni) {
@@ -313,9 +314,6 @@ void FlowResidual::spectral_radii(std::span<double> out) const {
 // so the dissipation of the operator matches the residual's; cheaper to keep right than an analytic Roe
 // Jacobian), step 1e-7 of the free-stream magnitude of each conservative variable.
 void FlowResidual::add_jacobian(BlockSparseMatrix& jacobian) const {
-  auto outside = [this](std::size_t b) -> const FlowVector& {
-    return farfield_outside_.empty() ? free_stream_ : farfield_outside_[b];
-  };
   const Index nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
   const double gamma = gas_.gamma;
   constexpr int kB = kFlowVariables;
@@ -329,7 +327,7 @@ void FlowResidual::add_jacobian(BlockSparseMatrix& jacobian) const {
     const auto fi = static_cast<std::size_t>(f);
     if (wr) return flux_->flux(wl, *wr, unit_normal_[fi], vn_[fi]);
     const auto b = static_cast<std::size_t>(f - ni);
-    const FlowVector ghost = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside(b),
+    const FlowVector ghost = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside_state(b),
                                             unit_normal_[fi], vn_[fi], gamma)
                                  .ghost;
     return flux_->flux(wl, ghost, unit_normal_[fi], vn_[fi]);

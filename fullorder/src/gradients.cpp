@@ -142,7 +142,7 @@ void LeastSquaresGradients::compute(const Mesh& mesh, std::span<const FlowVector
 void VenkatakrishnanLimiter::compute(const Mesh& mesh, std::span<const FlowVector> w,
                                      std::span<const FlowVector> boundary_values,
                                      std::span<const FlowGradient> gradients, std::span<FlowVector> out) const {
-  const Index nc = mesh.num_cells(), nf = mesh.num_faces(), ni = mesh.num_interior_faces();
+  const Index nf = mesh.num_faces(), ni = mesh.num_interior_faces();
   std::vector<FlowVector> lo(w.begin(), w.end()), hi(w.begin(), w.end());
   auto widen = [&](std::size_t c, const FlowVector& v) {
     for (int k = 0; k < kFlowVariables; ++k) {
@@ -184,7 +184,6 @@ void VenkatakrishnanLimiter::compute(const Mesh& mesh, std::span<const FlowVecto
     limit(static_cast<std::size_t>(mesh.face_owner(f)), faces[static_cast<std::size_t>(f)]);
     if (f < ni) limit(static_cast<std::size_t>(mesh.face_neighbour(f)), faces[static_cast<std::size_t>(f)]);
   }
-  (void)nc;
 }
 
 }  // namespace wingrock::fullorder

@@ -54,7 +54,6 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
                                          const std::function<bool(const IterationReport&)>& progress) {
   const Mesh& mesh = residual_.mesh();
   const Index nc = mesh.num_cells();
-  const auto volumes = mesh.cell_volumes();
   std::vector<FlowVector> r(u.size()), good = u;
   std::vector<double> radii(u.size());
   BlockSparseMatrix jacobian(mesh);
@@ -173,7 +172,6 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
       report.rejected = true;
       ++backoffs;
     }
-    (void)volumes;
     report.residual = current;
     report.drop_orders = std::log10(first / current);
     result.history.push_back(report);

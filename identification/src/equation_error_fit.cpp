@@ -90,20 +90,6 @@ Residual residual_of(const RecordSamples& s, const std::vector<double>& model_cl
   return r;
 }
 
-// FitReport's pooling (fit_report.hpp): sqrt(sum n rms^2 / sum n) over the sample-weighted mean range.
-double pooled_nrmse(const std::vector<Residual>& records, bool holdout) {
-  double squares = 0.0, samples = 0.0, ranges = 0.0;
-  for (const Residual& r : records) {
-    if (r.holdout != holdout) continue;
-    const double n = static_cast<double>(r.samples);
-    squares += r.rms * r.rms * n;
-    samples += n;
-    ranges += r.range * n;
-  }
-  if (samples == 0.0 || ranges == 0.0) return kNaN;
-  return std::sqrt(squares / samples) / (ranges / samples);
-}
-
 std::string alpha_text(double alpha) {
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, "alpha %.6g deg", alpha * kDegPerRad);

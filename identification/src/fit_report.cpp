@@ -16,20 +16,27 @@ std::string alpha_prefix(double alpha) {
   return buffer;
 }
 
-// Pools sum of squared residuals and ranges into one NRMSE: sqrt(sum n_i rms_i^2 / sum n_i) over the
-// sample-weighted mean range (each record's own, else recovered as rms / nrmse).
-double pooled_nrmse(const std::vector<const RecordResidual*>& records) {
+// Sums of one pooled NRMSE, accumulated over records of any number of groups.
+struct NrmsePool {
   double squares = 0.0, samples = 0.0, ranges = 0.0;
-  for (const RecordResidual* r : records) {
-    squares += r->rms * r->rms * static_cast<double>(r->samples);
-    samples += static_cast<double>(r->samples);
-    if (r->range > 0.0)
-      ranges += r->range * static_cast<double>(r->samples);
-    else if (r->nrmse > 0.0)
-      ranges += (r->rms / r->nrmse) * static_cast<double>(r->samples);
+  void add(const RecordResidual& r) {
+    const double n = static_cast<double>(r.samples);
+    squares += r.rms * r.rms * n;
+    samples += n;
+    if (r.range > 0.0)
+      ranges += r.range * n;
+    else if (r.nrmse > 0.0)
+      ranges += (r.rms / r.nrmse) * n;
   }
-  if (samples == 0.0 || ranges == 0.0) return kNaN;
-  return std::sqrt(squares / samples) / (ranges / samples);
+  double value() const { return samples == 0.0 || ranges == 0.0 ? kNaN : std::sqrt(squares / samples) / (ranges / samples); }
+};
+
+double pooled_over_groups(const std::vector<AlphaFit>& groups, bool holdout) {
+  NrmsePool pool;
+  for (const AlphaFit& g : groups)
+    for (const RecordResidual& r : g.records)
+      if (r.holdout == holdout) pool.add(r);
+  return pool.value();
 }
 
 }  // namespace
@@ -46,21 +53,16 @@ double FitReport::bic() const {
   return total;
 }
 
-double FitReport::nrmse() const {
-  std::vector<const RecordResidual*> fit;
-  for (const AlphaFit& g : groups)
-    for (const RecordResidual& r : g.records)
-      if (!r.holdout) fit.push_back(&r);
-  return pooled_nrmse(fit);
+double pooled_nrmse(std::span<const RecordResidual> records, bool holdout) {
+  NrmsePool pool;
+  for (const RecordResidual& r : records)
+    if (r.holdout == holdout) pool.add(r);
+  return pool.value();
 }
 
-double FitReport::holdout_nrmse() const {
-  std::vector<const RecordResidual*> held;
-  for (const AlphaFit& g : groups)
-    for (const RecordResidual& r : g.records)
-      if (r.holdout) held.push_back(&r);
-  return held.empty() ? kNaN : pooled_nrmse(held);
-}
+double FitReport::nrmse() const { return pooled_over_groups(groups, false); }
+
+double FitReport::holdout_nrmse() const { return pooled_over_groups(groups, true); }
 
 std::string IdentifiabilityOptions::validate() const {
   if (!(max_abs_correlation > 0.0 && max_abs_correlation < 1.0)) return "max_abs_correlation must be in (0, 1)";

@@ -384,19 +384,6 @@ RecordResidual residual_of(const std::string& name, const std::vector<double>& m
   return r;
 }
 
-// NRMSE pooled as FitReport does: total rms over the sample-weighted mean range.
-double pooled(const std::vector<RecordResidual>& records, bool holdout) {
-  double squares = 0.0, samples = 0.0, ranges = 0.0;
-  for (const RecordResidual& r : records) {
-    if (r.holdout != holdout) continue;
-    squares += r.rms * r.rms * static_cast<double>(r.samples);
-    samples += static_cast<double>(r.samples);
-    ranges += r.range * static_cast<double>(r.samples);
-  }
-  if (samples == 0.0 || ranges == 0.0) return kNaN;
-  return std::sqrt(squares / samples) / (ranges / samples);
-}
-
 std::string phi_node_name(double phi) { return "cl_st[" + number(phi * kDegPerRad) + "]"; }
 
 // Noise level of each residual block at the current optimum: sigma_r^2 = SSR_r / (N_r - h_r), h_r the
@@ -630,8 +617,8 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
   out.fit.ssr = ssr;
   out.fit.aic = ic.aic;
   out.fit.bic = ic.bic;
-  out.fit.nrmse = pooled(out.fit.records, false);
-  out.fit.holdout_nrmse = pooled(out.fit.records, true);
+  out.fit.nrmse = pooled_nrmse(out.fit.records, false);
+  out.fit.holdout_nrmse = pooled_nrmse(out.fit.records, true);
 
   // sigma^2 of the (weighted) residuals in the problem: 2 x Ceres' cost = sum of weighted squares, plus
   // the static points outside the problem (held row) at unit weight.

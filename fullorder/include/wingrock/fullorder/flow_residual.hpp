@@ -87,6 +87,7 @@ class FlowResidual {
   std::vector<double> face_area_;
   std::vector<double> vn_;
   std::vector<FlowVector> farfield_outside_;  // per boundary face, or empty
+  const FlowVector& outside_state(std::size_t boundary_face) const;  // farfield_outside_ or the free stream
   std::vector<Index> cell_face_offsets_, cell_faces_;  // CSR: faces of each cell
   // work arrays
   std::vector<FlowVector> w_, boundary_face_, face_flux_, psi_;

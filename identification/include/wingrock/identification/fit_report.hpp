@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ struct FitReport {
   double nrmse() const;          // pooled over every fit record of every group
   double holdout_nrmse() const;  // NaN when nothing was held out
 };
+
+// Pooled NRMSE of the records whose `holdout` flag equals `holdout`: sqrt(sum n_i rms_i^2 / sum n_i) over
+// the sample-weighted mean range (each record's `range`, else recovered as rms / nrmse). NaN when no record
+// qualifies.
+double pooled_nrmse(std::span<const RecordResidual> records, bool holdout);
 
 // Thresholds for flagging what the data do not pin down.
 struct IdentifiabilityOptions {
