@@ -142,6 +142,7 @@ BoundaryState boundary_state(const PatchBoundary& b, const FlowVector& wi, const
     case BoundaryKind::symmetry: return slip_wall_state(wi, n, Vec3{0.0, 0.0, 0.0});
     case BoundaryKind::no_slip_wall: return no_slip_wall_state(wi, b.wall_velocity);
     case BoundaryKind::prescribed: return {w_inf, w_inf};
+    case BoundaryKind::overset: return {wi, wi};
   }
   return {wi, wi};
 }

@@ -38,6 +38,21 @@ void PseudoTimeSolver::set_source(std::vector<FlowVector> integrated_source) {
   source_ = std::move(integrated_source);
 }
 
+void PseudoTimeSolver::set_time_term(std::vector<double> diagonal) {
+  if (!diagonal.empty() && diagonal.size() != static_cast<std::size_t>(residual_.mesh().num_cells()))
+    throw std::invalid_argument("set_time_term: one coefficient per cell expected");
+  time_term_ = std::move(diagonal);
+}
+
+void PseudoTimeSolver::set_constraint(CellConstraint constraint) {
+  if (!constraint.fixed.empty()) {
+    if (constraint.fixed.size() != static_cast<std::size_t>(residual_.mesh().num_cells()))
+      throw std::invalid_argument("set_constraint: one flag per cell expected");
+    if (!constraint.apply) throw std::invalid_argument("set_constraint: the apply callback is missing");
+  }
+  constraint_ = std::move(constraint);
+}
+
 namespace {
 
 // L2 norm over all equations, each scaled by its free-stream flux magnitude (rho c, rho c^2, rho c^3 with
@@ -68,15 +83,32 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
   const double c_inf = sound_speed(w_inf, residual_.gas().gamma);
   const FlowVector scale{w_inf[0] * c_inf, w_inf[0] * c_inf * c_inf, w_inf[0] * c_inf * c_inf, w_inf[0] * c_inf * c_inf,
                          w_inf[0] * c_inf * c_inf * c_inf};
+  const bool constrained = !constraint_.fixed.empty();
+  auto is_fixed = [&](std::size_t c) { return constrained && constraint_.fixed[c] != 0; };
+  // r = R(U) + a U - S, zero on imposed cells.
+  std::vector<FlowVector> raw(u.size());  // R(U) of the last evaluation
   auto evaluate = [&](std::span<const FlowVector> state) {
-    residual_.evaluate(state, r);
+    residual_.evaluate(state, raw);
+    r = raw;
     if (!source_.empty())
       for (std::size_t c = 0; c < r.size(); ++c)
         for (int k = 0; k < kFlowVariables; ++k) r[c][k] -= source_[c][k];
+    if (!time_term_.empty())
+      for (std::size_t c = 0; c < r.size(); ++c)
+        for (int k = 0; k < kFlowVariables; ++k) r[c][k] += time_term_[c] * state[c][k];
+    if (constrained)
+      for (std::size_t c = 0; c < r.size(); ++c)
+        if (is_fixed(c)) r[c] = FlowVector{};
     return scaled_norm(r, scale);
+  };
+  auto impose = [&]() {
+    if (!constrained) return;
+    constraint_.apply(u, turbulence_ ? turbulence_->state() : std::span<double>{});
   };
 
   PseudoTimeResult result;
+  impose();
+  good = u;
   double current = evaluate(u);
   // RANS: mu_t from the model's state at this mean flow, then the residual with it (the same operations
   // as at the end of an iteration, so a resumed run continues bit for bit).
@@ -121,7 +153,19 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
     residual_.spectral_radii(radii);
     jacobian.set_zero();
     residual_.add_jacobian(jacobian);
-    for (Index c = 0; c < nc; ++c) jacobian.add_to_diagonal(c, radii[static_cast<std::size_t>(c)] / cfl);
+    // The diagonal of the operator: V/dtau (+ a for dual time); identity on imposed cells.
+    std::vector<double> diagonal(static_cast<std::size_t>(nc));
+    for (std::size_t c = 0; c < diagonal.size(); ++c)
+      diagonal[c] = radii[c] / cfl + (time_term_.empty() ? 0.0 : time_term_[c]);
+    for (Index c = 0; c < nc; ++c) jacobian.add_to_diagonal(c, diagonal[static_cast<std::size_t>(c)]);
+    if (constrained)
+      for (Index c = 0; c < nc; ++c) {
+        if (!is_fixed(static_cast<std::size_t>(c))) continue;
+        for (Index p = jacobian.row_offsets()[static_cast<std::size_t>(c)];
+             p < jacobian.row_offsets()[static_cast<std::size_t>(c) + 1]; ++p)
+          jacobian.block(p).fill(0.0);
+        jacobian.add_to_diagonal(c, 1.0);
+      }
     for (Index c = 0; c < nc; ++c)
       for (int k = 0; k < kFlowVariables; ++k) rhs[c * kFlowVariables + k] = -r[static_cast<std::size_t>(c)][k];
     ilu.factorize(jacobian);
@@ -129,10 +173,7 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
     std::vector<FlowVector> base_r;
     double u_norm = 0.0;
     if (matrix_free) {
-      base_r = r;  // R(U) - S: the source cancels in the difference, so add it back
-      if (!source_.empty())
-        for (std::size_t c = 0; c < base_r.size(); ++c)
-          for (int k = 0; k < kFlowVariables; ++k) base_r[c][k] += source_[c][k];
+      base_r = raw;  // R(U) itself: the source and the time term are added separately
       for (const FlowVector& v : u)
         for (double x : v) u_norm += x * x;
       u_norm = std::sqrt(u_norm);
@@ -143,7 +184,8 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
         jacobian.multiply(x, y);
         return;
       }
-      // (V/dtau) x + (R(U + eps x) - R(U)) / eps, eps = sqrt(machine eps) (1 + |U|) / |x|
+      // (V/dtau + a) x + (R(U + eps x) - R(U)) / eps, eps = sqrt(machine eps) (1 + |U|) / |x|; x on
+      // imposed cells
       double x_norm = 0.0;
       for (double v : x) x_norm += v * v;
       x_norm = std::sqrt(x_norm);
@@ -157,8 +199,8 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
       residual_.evaluate(up, rp);
       for (std::size_t c = 0; c < u.size(); ++c)
         for (int k = 0; k < kFlowVariables; ++k)
-          y[c * kFlowVariables + k] = (rp[c][k] - base_r[c][k]) / eps +
-                                      radii[c] / cfl * x[c * kFlowVariables + k];
+          y[c * kFlowVariables + k] = is_fixed(c) ? x[c * kFlowVariables + k]
+                                                  : (rp[c][k] - base_r[c][k]) / eps + diagonal[c] * x[c * kFlowVariables + k];
     });
     Eigen::GMRES<detail::BlockOperator, detail::BlockIluPreconditioner> gmres;
     gmres.set_restart(options_.gmres_restart);
@@ -179,6 +221,7 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
       for (Index c = 0; c < nc; ++c)
         for (int k = 0; k < kFlowVariables; ++k) u[static_cast<std::size_t>(c)][k] += du[c * kFlowVariables + k];
       try {
+        impose();
         const double next = evaluate(u);
         accepted = std::isfinite(next) && next < 1e3 * std::max(current, first);
         if (!accepted) report.reason = "the residual grew to " + std::to_string(next);
@@ -189,6 +232,7 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
           const TurbulenceStep step = turbulence_->implicit_step(cfl);
           report.turbulence_residual = step.residual;
           report.turbulence_linear_iterations = step.linear_iterations;
+          impose();
           turbulence_->update_eddy_viscosity();
           after = evaluate(u);
           accepted = std::isfinite(after) && std::isfinite(step.residual);

@@ -11,7 +11,9 @@
 //   prescribed    the whole outside state imposed on the face (Dirichlet; supersonic inflow, and the
 //                 boundaries of manufactured-solution verification, where the viscous terms need data on
 //                 every variable)
-// The overset receptor hook (issue 5) replaces the ghost by the interpolated donor state.
+//   overset       the outer boundary of an overset component: its owner cells are receptors whose states
+//                 the overset assembly interpolates from donors, so the face only needs a valid state:
+//                 ghost = face = the interior state (zero gradient; no flux condition is imposed here)
 
 #include <optional>
 #include <string>
@@ -22,7 +24,7 @@
 
 namespace wingrock::fullorder {
 
-enum class BoundaryKind { farfield, slip_wall, no_slip_wall, symmetry, prescribed };
+enum class BoundaryKind { farfield, slip_wall, no_slip_wall, symmetry, prescribed, overset };
 std::string_view to_string(BoundaryKind kind);
 std::optional<BoundaryKind> parse_boundary_kind(std::string_view name);  // the names above
 

@@ -8,8 +8,17 @@
 // non-physical (negative density or pressure, NaN) or makes the residual blow up is rejected: the solver
 // returns to the last good state, cuts the CFL and tries again; after max_backoffs cuts in a row it stops
 // with that state and says why. S is an optional source (integrated over each cell), e.g. manufactured
-// solutions; dual time stepping (issue 5) adds its physical-time terms the same way.
+// solutions. Two hooks serve the unsteady, overset solver, which wraps this one:
+//   time term   dual time stepping drives R*(U) = R(U) + a_c U_c - S_c to zero, with a_c = 3 V_c / (2 dt)
+//               for BDF2 (set_time_term) and S_c from the earlier time levels (set_source); a_c joins
+//               V_c / dtau_c on the Jacobian diagonal and in the matrix-free operator;
+//   constraint  cells whose state is set rather than solved for (overset receptors interpolated from
+//               their donors, hole cells frozen): their residual is left out, their rows of the linear
+//               system are the identity with a zero right-hand side (so their couplings to solved cells are
+//               lagged by one iteration), and a callback sets their states before the first evaluation and
+//               after every update.
 
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -20,6 +29,14 @@
 namespace wingrock::fullorder {
 
 class TurbulenceModel;
+
+// Cells whose state is imposed (see the header comment). `apply(u, turbulence)` sets the states of the
+// fixed cells in place (u conservative per cell; turbulence the model's state, cell-major, empty when
+// laminar); it must not change the other cells and must leave every fixed cell physical.
+struct CellConstraint {
+  std::vector<std::uint8_t> fixed;  // one per cell: 1 = imposed, 0 = solved for
+  std::function<void(std::span<FlowVector> u, std::span<double> turbulence)> apply;
+};
 
 struct PseudoTimeOptions {
   double cfl_start = 5.0;
@@ -77,6 +94,11 @@ class PseudoTimeSolver {
   PseudoTimeSolver(FlowResidual& residual, const PseudoTimeOptions& options);
 
   void set_source(std::vector<FlowVector> integrated_source);  // one per cell; empty = none
+  // The physical-time coefficient a_c per cell, m^3/s (BDF2: 3 V_c / (2 dt)); empty = steady.
+  void set_time_term(std::vector<double> diagonal);
+  // Imposed cells (overset); an empty `fixed` removes the constraint. Throws std::invalid_argument for a
+  // size other than one per cell or a missing callback.
+  void set_constraint(CellConstraint constraint);
   // RANS: the turbulence model solved loosely coupled after each accepted mean-flow step (nullptr =
   // laminar / Euler). Not owned; must be built for the same FlowResidual and outlive the solver.
   // solve() first recomputes mu_t from the model's state at u, so a restart needs only u, the model's
@@ -94,6 +116,8 @@ class PseudoTimeSolver {
   FlowResidual& residual_;
   PseudoTimeOptions options_;
   std::vector<FlowVector> source_;
+  std::vector<double> time_term_;
+  CellConstraint constraint_;
   TurbulenceModel* turbulence_ = nullptr;
 };
 
