@@ -104,6 +104,9 @@ struct UnsteadySimulationState {
   std::vector<double> turbulence;        // the model's state at t^n (empty when laminar)
   DualTimeState dual_time;
   std::vector<std::vector<double>> free_roll;  // FreeRoll::state() per free node (MotionTree::free_dofs order)
+  // The composite's placement of x^n (with loose coupling the grid stays at the predicted angle, so this
+  // is not the motion tree's committed state); the overset roles of t^n are re-assembled from it.
+  std::vector<RigidTransform> placements;
 };
 
 class UnsteadySimulation {
@@ -151,8 +154,8 @@ class UnsteadySimulation {
 
  private:
   void evaluate_at_solution();
-  StepRecord record_of_step(const DualTimeStepReport& report) const;
-  double free_moment(std::size_t node) const;
+  std::vector<RigidTransform> component_placements(double t) const;  // per component, from the motion tree
+  double free_moment(std::size_t free_index) const;  // N m about the free node's axis, its subtree's walls
 
   UnsteadyOptions options_;
   Gas gas_;
