@@ -69,12 +69,7 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
       patch_of_face_[static_cast<std::size_t>(f - ni)] = static_cast<int>(p);
   unit_normal_.resize(static_cast<std::size_t>(nf));
   face_area_.resize(static_cast<std::size_t>(nf));
-  for (Index f = 0; f < nf; ++f) {
-    const Vec3& s = mesh.face_area_vectors()[static_cast<std::size_t>(f)];
-    const double a = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-    face_area_[static_cast<std::size_t>(f)] = a;
-    unit_normal_[static_cast<std::size_t>(f)] = {s[0] / a, s[1] / a, s[2] / a};
-  }
+  cache_face_geometry();
   vn_.assign(static_cast<std::size_t>(nf), 0.0);
   cell_face_offsets_.assign(static_cast<std::size_t>(nc) + 1, 0);
   for (Index f = 0; f < nf; ++f) {
@@ -132,15 +127,38 @@ void FlowResidual::set_face_normal_speeds(std::vector<double> vn) {
   vn_ = std::move(vn);
 }
 
+void FlowResidual::set_boundary_face_velocities(std::vector<Vec3> velocities) {
+  if (!velocities.empty() && velocities.size() != boundary_face_.size())
+    throw std::invalid_argument("set_boundary_face_velocities: one velocity per boundary face expected (" +
+                                std::to_string(boundary_face_.size()) + "), got " + std::to_string(velocities.size()));
+  boundary_velocity_ = std::move(velocities);
+}
+
+void FlowResidual::cache_face_geometry() {
+  for (Index f = 0; f < mesh_.num_faces(); ++f) {
+    const Vec3& s = mesh_.face_area_vectors()[static_cast<std::size_t>(f)];
+    const double a = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    face_area_[static_cast<std::size_t>(f)] = a;
+    unit_normal_[static_cast<std::size_t>(f)] = {s[0] / a, s[1] / a, s[2] / a};
+  }
+}
+
+void FlowResidual::update_geometry() {
+  cache_face_geometry();
+  gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil);
+  interior_gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, symmetry_faces(mesh_, boundary_of_patch_));
+}
+
 namespace {
 
+// `face_velocity`: the face's own velocity on a moving mesh (set_boundary_face_velocities), else null.
 BoundaryState boundary_state(const PatchBoundary& b, const FlowVector& wi, const FlowVector& w_inf, const Vec3& n,
-                             double vn, double gamma) {
+                             double vn, double gamma, const Vec3* face_velocity = nullptr) {
   switch (b.kind) {
     case BoundaryKind::farfield: return farfield_state(wi, w_inf, n, vn, gamma);
-    case BoundaryKind::slip_wall: return slip_wall_state(wi, n, b.wall_velocity);
-    case BoundaryKind::symmetry: return slip_wall_state(wi, n, Vec3{0.0, 0.0, 0.0});
-    case BoundaryKind::no_slip_wall: return no_slip_wall_state(wi, b.wall_velocity);
+    case BoundaryKind::slip_wall: return slip_wall_state(wi, n, face_velocity ? *face_velocity : b.wall_velocity);
+    case BoundaryKind::symmetry: return slip_wall_state(wi, n, face_velocity ? *face_velocity : Vec3{0.0, 0.0, 0.0});
+    case BoundaryKind::no_slip_wall: return no_slip_wall_state(wi, face_velocity ? *face_velocity : b.wall_velocity);
     case BoundaryKind::prescribed: return {w_inf, w_inf};
     case BoundaryKind::overset: return {wi, wi};
   }
@@ -168,7 +186,8 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
     const auto b = static_cast<std::size_t>(f - ni);
     boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])],
                                        w_[static_cast<std::size_t>(mesh_.face_owner(f))], outside_state(b),
-                                       unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma)
+                                       unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma,
+                                       face_velocity(b))
                             .face;
   }
   const bool second = options_.order == 2;
@@ -189,7 +208,8 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
         for (int d = 0; d < 3; ++d) wf[k] += grad_[o][k][d] * (xf[d] - centres[o][d]);
       if (!physical(wf)) continue;
       boundary_face_[b] = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wf, outside_state(b),
-                                         unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma)
+                                         unit_normal_[static_cast<std::size_t>(f)], vn_[static_cast<std::size_t>(f)], gamma,
+                                         face_velocity(b))
                               .face;
     }
     gradients_.compute(mesh_, w_, boundary_face_, grad_);
@@ -271,7 +291,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
     } else {
       const auto b = static_cast<std::size_t>(f - ni);
       wr = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside_state(b), n, vn_[fi],
-                          gamma)
+                          gamma, face_velocity(b))
                .ghost;
     }
     FlowVector flux = flux_->flux(wl, wr, n, vn_[fi]);
@@ -347,7 +367,7 @@ void FlowResidual::add_jacobian(BlockSparseMatrix& jacobian) const {
     if (wr) return flux_->flux(wl, *wr, unit_normal_[fi], vn_[fi]);
     const auto b = static_cast<std::size_t>(f - ni);
     const FlowVector ghost = boundary_state(boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])], wl, outside_state(b),
-                                            unit_normal_[fi], vn_[fi], gamma)
+                                            unit_normal_[fi], vn_[fi], gamma, face_velocity(b))
                                  .ghost;
     return flux_->flux(wl, ghost, unit_normal_[fi], vn_[fi]);
   };

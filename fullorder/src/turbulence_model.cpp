@@ -35,11 +35,7 @@ class SpalartAllmaras final : public TurbulenceModel {
       : flow_(flow), options_(options), negative_(negative), gradients_(flow.mesh(), GradientStencil::face) {
     const Mesh& mesh = flow.mesh();
     const auto nc = static_cast<std::size_t>(mesh.num_cells());
-    std::vector<std::size_t> walls;
-    for (std::size_t p = 0; p < mesh.patches().size(); ++p)
-      if (flow.boundary_of_patch()[p].kind == BoundaryKind::no_slip_wall) walls.push_back(p);
-    distance_ = fullorder::wall_distance(mesh, walls);
-    for (double& d : distance_) d = std::min(d, 1e10);  // no wall: no destruction
+    compute_wall_distance();
     const FlowVector& w = flow.free_stream();
     const Gas& gas = flow.gas();
     nu_inf_ = laminar_viscosity(gas, w[4] / (w[0] * gas.gas_constant)) / w[0];
@@ -77,6 +73,20 @@ class SpalartAllmaras final : public TurbulenceModel {
     return norm();
   }
 
+  void set_time_term(std::vector<double> diagonal, std::vector<double> source) override {
+    if ((!diagonal.empty() && diagonal.size() != nu_tilde_.size()) || diagonal.size() != source.size())
+      throw std::invalid_argument("turbulence set_time_term: one coefficient and one source per cell expected (" +
+                                  std::to_string(nu_tilde_.size()) + "), got " + std::to_string(diagonal.size()) + " and " +
+                                  std::to_string(source.size()));
+    time_diagonal_ = std::move(diagonal);
+    time_source_ = std::move(source);
+  }
+
+  void update_geometry(bool recompute_wall_distance) override {
+    gradients_ = LeastSquaresGradients(flow_.mesh(), GradientStencil::face);
+    if (recompute_wall_distance) compute_wall_distance();
+  }
+
   TurbulenceStep implicit_step(double cfl) override {
     assemble(true, cfl * options_.cfl_factor);
     TurbulenceStep step;
@@ -110,6 +120,15 @@ class SpalartAllmaras final : public TurbulenceModel {
   }
 
  private:
+  void compute_wall_distance() {
+    const Mesh& mesh = flow_.mesh();
+    std::vector<std::size_t> walls;
+    for (std::size_t p = 0; p < mesh.patches().size(); ++p)
+      if (flow_.boundary_of_patch()[p].kind == BoundaryKind::no_slip_wall) walls.push_back(p);
+    distance_ = fullorder::wall_distance(mesh, walls);
+    for (double& d : distance_) d = std::min(d, 1e10);  // no wall: no destruction
+  }
+
   double nu(const FlowVector& w) const {
     const Gas& gas = flow_.gas();
     return laminar_viscosity(gas, w[4] / (w[0] * gas.gas_constant)) / w[0];
@@ -239,6 +258,12 @@ class SpalartAllmaras final : public TurbulenceModel {
         diagonal_[c] += std::max(slope, frozen) * volumes[c];
       }
     }
+    // Dual time: the physical-time term (set_time_term).
+    if (!time_diagonal_.empty())
+      for (std::size_t c = 0; c < static_cast<std::size_t>(nc); ++c) {
+        residual_[c] += time_diagonal_[c] * nu_tilde_[c] - time_source_[c];
+        if (jacobian) diagonal_[c] += time_diagonal_[c];
+      }
     if (jacobian)
       for (std::size_t c = 0; c < static_cast<std::size_t>(nc); ++c)
         triplets_.emplace_back(static_cast<int>(c), static_cast<int>(c), diagonal_[c] + spectral_[c] / cfl);
@@ -249,6 +274,7 @@ class SpalartAllmaras final : public TurbulenceModel {
   bool negative_;
   LeastSquaresGradients gradients_;
   std::vector<double> distance_, nu_tilde_, mu_t_, residual_, diagonal_, spectral_;
+  std::vector<double> time_diagonal_, time_source_;  // dual time (set_time_term), or empty
   std::vector<FlowVector> packed_, packed_boundary_;
   std::vector<FlowGradient> packed_gradient_;
   std::vector<Eigen::Triplet<double>> triplets_;

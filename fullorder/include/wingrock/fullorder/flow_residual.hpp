@@ -69,6 +69,16 @@ class FlowResidual {
   std::span<const double> eddy_viscosity() const { return mu_t_; }
 
   void set_face_normal_speeds(std::vector<double> vn);  // one per face, m/s along the face normal
+  // Moving meshes: the velocity of every boundary face (one per boundary face, in face order from
+  // num_interior_faces(), m/s), e.g. grid_velocities() of grid_motion.hpp. When set, no-slip walls,
+  // slip walls and symmetry planes take the wall velocity of each face from here instead of
+  // PatchBoundary::wall_velocity (its normal component should equal the face's normal speed, so no mass
+  // crosses a moving wall). Empty = PatchBoundary::wall_velocity (symmetry at rest).
+  void set_boundary_face_velocities(std::vector<Vec3> velocities);
+  std::span<const Vec3> boundary_face_velocities() const { return boundary_velocity_; }
+  // After the mesh's nodes moved (Mesh::move_nodes): recomputes what the residual caches from the
+  // geometry (unit normals, face areas, least-squares gradient operators). Face speeds are kept.
+  void update_geometry();
   // A non-uniform far field: the outside state of every far-field face (one per boundary face, in face
   // order from num_interior_faces(); entries of other patches unused). Empty = the free stream everywhere.
   void set_farfield_states(std::vector<FlowVector> outside);
@@ -78,6 +88,9 @@ class FlowResidual {
   const FlowVector& free_stream() const { return free_stream_; }
   std::span<const FlowVector> primitive() const { return w_; }
   std::span<const FlowVector> boundary_face_states() const { return boundary_face_; }
+  // The numerical flux through every face of the last evaluate(), integrated over the face (F |S|, out of
+  // the owner; viscous part included): the overset conservation error sums those of physical boundaries.
+  std::span<const FlowVector> face_fluxes() const { return face_flux_; }
   // Cell gradients of the primitive variables of the last evaluate() (valid for second order or
   // navier_stokes; the turbulence model takes the vorticity from them).
   std::span<const FlowGradient> gradients() const { return grad_; }
@@ -105,8 +118,13 @@ class FlowResidual {
   std::vector<double> face_area_;
   std::vector<double> vn_;
   std::vector<FlowVector> farfield_outside_;  // per boundary face, or empty
+  std::vector<Vec3> boundary_velocity_;        // per boundary face, or empty
   std::vector<double> mu_t_;                  // per cell, or empty (laminar)
   const FlowVector& outside_state(std::size_t boundary_face) const;
+  const Vec3* face_velocity(std::size_t boundary_face) const {  // boundary_velocity_ entry or null
+    return boundary_velocity_.empty() ? nullptr : &boundary_velocity_[boundary_face];
+  }
+  void cache_face_geometry();  // unit_normal_, face_area_ from the mesh
   double face_eddy_viscosity(Index face) const;  // mu_t on a face (0 when laminar and on walls)  // farfield_outside_ or the free stream
   std::vector<Index> cell_face_offsets_, cell_faces_;  // CSR: faces of each cell
   // work arrays

@@ -65,6 +65,16 @@ class TurbulenceModel {
   // model's own convective + diffusive spectral radius; updates state() (not mu_t). Throws
   // std::domain_error naming the cell if the update is not finite.
   virtual TurbulenceStep implicit_step(double cfl) = 0;
+  // Dual time stepping (URANS): the physical-time term of the model's non-conservative equations,
+  // residual_c += a_c state_c - s_c and a_c on the implicit diagonal (residual_norm and implicit_step).
+  // Cell-major like state(); a_c in m^3/s (BDF2: 3 V^{n+1} / (2 dt)), s_c in the residual's units
+  // (BDF2: V^{n+1} (4 nu^n - nu^{n-1}) / (2 dt)). Empty vectors = steady. Throws std::invalid_argument
+  // for sizes other than state().size().
+  virtual void set_time_term(std::vector<double> diagonal, std::vector<double> source) = 0;
+  // After the mesh's nodes moved (Mesh::move_nodes, FlowResidual::update_geometry): rebuilds what the
+  // model caches from the geometry: its gradient operator, and the wall distance when asked (rigid motion
+  // of a mesh with its walls leaves the distances unchanged; a deforming mesh needs them recomputed).
+  virtual void update_geometry(bool recompute_wall_distance) = 0;
 };
 
 // names: turbulence_model_names(); unknown -> std::invalid_argument listing them. `flow` must outlive the
