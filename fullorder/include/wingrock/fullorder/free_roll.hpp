@@ -16,7 +16,10 @@
 // and the aero moment held at the value supplied for this solve (the flow's). Coulomb friction is treated
 // as the set-valued sign (maximal monotone): if the moment needed to hold omega^{n+1} = 0 is within +-M_c
 // the body sticks (theta^{n+1} = theta^n, omega^{n+1} = 0) — so it stays at rest exactly under any moment
-// below M_c — otherwise omega^{n+1} is the root with the friction opposing it. Stops (angle limits): when
+// below M_c — otherwise omega^{n+1} is the root with the friction opposing it (M_ext must not decrease the
+// step residual's monotonicity in omega: dM_ext/domega < I a0 / dt + c + k dt / a0). Near a turning point
+// the scheme may hold the body for one step (a dwell of at most dt: phase error O(dt) per turning point,
+// the turning-point angle to O(dt^2)). Stops (angle limits): when
 // theta^{n+1} passes a limit it is set to the limit and omega^{n+1} = -e omega^{n+1} (restitution e in
 // [0, 1], 0 = inelastic); the impact is located to within a step (first order at impacts) and its energy
 // loss is booked in the energy account.
@@ -35,7 +38,7 @@
 // Energy account (J), accumulated over committed steps by the trapezoidal rule in theta:
 //   aero_work      sum 0.5 (M^{n+1} + M^n) (theta^{n+1} - theta^n)
 //   external_work  the same for M_ext
-//   friction_loss  sum [c 0.5 (omega^{n+1} + omega^n) + M_c s] (theta^{n+1} - theta^n), s the friction sign
+//   friction_loss  sum c 0.5 (omega^{n+1} + omega^n) (theta^{n+1} - theta^n) + M_c |theta^{n+1} - theta^n|
 //   impact_loss    kinetic energy removed at the stops
 //   kinetic, spring  0.5 I omega^2, 0.5 k (theta - theta_s)^2 now (and at the start)
 // balance = (kinetic + spring) - (kinetic0 + spring0) - (aero_work + external_work - friction_loss -
@@ -62,7 +65,6 @@ struct FreeRollOptions {
   std::string coupling = "strong";   // "loose" | "strong"
   double subiteration_tolerance = 1e-8;  // rad, strong coupling: stop when |change of theta^{n+1}| < this
   int max_subiterations = 20;        // strong coupling: at most this many corrections per step (>= 1)
-  double stick_rate = 0.0;           // rad/s, |omega| below which a body at rest counts as at rest (>= 0)
 
   // Empty when valid; otherwise names the option (under `key`, e.g. "motion.wing") and the constraint,
   // e.g. "motion.wing.inertia: free_roll needs inertia > 0 kg m^2 (got 0)".
