@@ -12,3 +12,9 @@ endforeach()
 add_executable(export_openfoam_mesh ${CMAKE_CURRENT_SOURCE_DIR}/export_openfoam_mesh.cpp)
 target_link_libraries(export_openfoam_mesh PRIVATE wingrock::fullorder)
 set_target_properties(export_openfoam_mesh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# The meshes of the OpenFOAM overset roll reference (near-body grid, background, single grid) as polyMeshes,
+# for scripts/openfoam-overset-roll.sh (not a benchmark).
+add_executable(export_overset_roll_meshes ${PROJECT_SOURCE_DIR}/scripts/openfoam-overset-roll/export_meshes.cpp)
+target_link_libraries(export_overset_roll_meshes PRIVATE wingrock::fullorder)
+set_target_properties(export_overset_roll_meshes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
