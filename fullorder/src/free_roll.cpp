@@ -77,20 +77,27 @@ FreeRoll::FreeRoll(const FreeRollOptions& options, const FreeRollInitial& initia
   t_ = initial.time;
   theta_ = initial.theta;
   rate_ = initial.rate;
-  moment_ = initial.aero_moment;
-  const double net = moment_ - options_.spring_stiffness * (theta_ - options_.spring_neutral) -
+  set_initial_aero_moment(initial.aero_moment);
+  energy_.kinetic = kinetic(rate_);
+  energy_.spring = spring(theta_);
+  energy_.time = t_;
+  energy0_ = energy_;
+}
+
+void FreeRoll::set_initial_aero_moment(double aero_moment) {
+  if (step_ > 0 || pending_)
+    throw std::logic_error("FreeRoll::set_initial_aero_moment: only before the first step");
+  moment_ = aero_moment;
+  const double net = moment_ + external_moment_ - options_.spring_stiffness * (theta_ - options_.spring_neutral) -
                      options_.viscous_friction * rate_;
   if (rate_ == 0.0 && std::abs(net) <= options_.coulomb_friction) {
     stuck_ = true;
     accel_ = 0.0;
   } else {
     const double s = rate_ != 0.0 ? (rate_ > 0.0 ? 1.0 : -1.0) : (net > 0.0 ? 1.0 : -1.0);
+    stuck_ = false;
     accel_ = (net - options_.coulomb_friction * s) / options_.inertia;
   }
-  energy_.kinetic = kinetic(rate_);
-  energy_.spring = spring(theta_);
-  energy_.time = t_;
-  energy0_ = energy_;
 }
 
 double FreeRoll::kinetic(double rate) const { return 0.5 * options_.inertia * rate * rate; }
@@ -101,7 +108,10 @@ double FreeRoll::spring(double theta) const {
 
 void FreeRoll::set_external_moment(std::function<double(double, double, double)> moment) {
   external_ = std::move(moment);
-  if (external_ && step_ == 0 && !pending_) external_moment_ = external_(t_, theta_, rate_);
+  if (step_ == 0 && !pending_) {
+    external_moment_ = external_ ? external_(t_, theta_, rate_) : 0.0;
+    set_initial_aero_moment(moment_);  // the initial acceleration includes M_ext
+  }
 }
 
 FreeRoll::Solution FreeRoll::solve_step(double aero_moment) const {

@@ -149,8 +149,12 @@ TEST(FreeRoll, AtRestUnderAMomentBelowCoulombFrictionAndBreakaway) {
   FreeRollOptions options;
   options.inertia = 0.05;          // kg m^2
   options.coulomb_friction = 3.5;  // N m, seed 001's bearing
-  FreeRoll roll(options, {0.0, 0.2, 0.0, 3.0});
+  FreeRoll roll(options, {0.0, 0.2, 0.0, 5.0});
+  EXPECT_FALSE(roll.stuck());
+  EXPECT_NEAR(roll.committed().accel, 1.5 / 0.05, 1e-12);
+  roll.set_initial_aero_moment(3.0);  // the flow's initial moment, known after construction
   EXPECT_TRUE(roll.stuck());
+  EXPECT_EQ(roll.committed().accel, 0.0);
   for (int n = 0; n < 100; ++n) coupled_step(roll, 1e-3, [](double) { return 3.0; });
   EXPECT_EQ(roll.committed().theta, 0.2);  // not a bit of creep
   EXPECT_EQ(roll.committed().rate, 0.0);
@@ -329,6 +333,7 @@ TEST(FreeRoll, OptionsAndCallOrderAreChecked) {
   EXPECT_THROW(roll.commit(), std::logic_error);
   roll.predict(0.01);
   EXPECT_THROW(roll.predict(0.01), std::logic_error);
+  EXPECT_THROW(roll.set_initial_aero_moment(1.0), std::logic_error);
   EXPECT_TRUE(roll.subiteration_done(1.0, 1));  // loose: one correction
   EXPECT_FALSE(roll.subiteration_done(1.0, 0));
 }

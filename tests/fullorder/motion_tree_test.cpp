@@ -190,6 +190,35 @@ TEST(MotionTree, FreeNodesTakeTheStateTheyAreGiven) {
   EXPECT_NEAR(tree.velocity(0, 0.0).angular_velocity[0], -1.0, 1e-15);
 }
 
+// The rig in body axes (x forward, y starboard, z down; docs/conventions.md): the wing at incidence theta
+// rolls by phi about body x. The free stream seen in the rolled body axes must give
+// tan(alpha) = tan(theta) cos(phi) and sin(beta) = sin(theta) sin(phi) (beta > 0 for phi > 0, right wing
+// down). With the axis along the free stream instead (constant_rate: rotary balance), the angle between
+// body x and the free stream stays theta (conical motion). Tolerance 1e-14 (round-off of the rotations).
+TEST(MotionTree, RollSignsAndConicalRotationFollowTheConventions) {
+  const double theta = 17 * kDeg;
+  const Eigen::Vector3d stream(std::cos(theta), 0.0, std::sin(theta));  // unit free stream in the tunnel frame
+  MotionLaw roll;
+  roll.kind = MotionLawKind::fourier;
+  roll.frequency = 1.0;
+  roll.sin_coefficients = {40 * kDeg};
+  MotionLaw conical;
+  conical.kind = MotionLawKind::constant_rate;
+  conical.rate = 2.0;
+  MotionNodeSpec spun = node("spun", "", conical);
+  spun.axis_direction = {stream[0], stream[1], stream[2]};
+  const MotionTree tree({node("rolled", "", roll), spun});
+  for (double t : {0.05, 0.2, 0.61}) {
+    const double phi = 40 * kDeg * std::sin(2 * kPi * t);
+    const Eigen::Vector3d v = tree.transform(0, t).rotation.transpose() * stream;  // free stream, body axes
+    EXPECT_NEAR(v[2] / v[0], std::tan(theta) * std::cos(phi), 1e-14);
+    EXPECT_NEAR(v[1], std::sin(theta) * std::sin(phi), 1e-14);
+    const Eigen::Vector3d body_x = tree.transform(1, t).rotation.col(0);
+    EXPECT_NEAR(body_x.dot(stream), std::cos(theta), 1e-14);
+    EXPECT_GT(std::abs(body_x[1]), 0.0);  // ... while body x itself cones about the stream
+  }
+}
+
 // The MotionError message of building a tree from `specs`.
 std::string error_of(std::vector<MotionNodeSpec> specs) {
   try {

@@ -106,6 +106,10 @@ class FreeRoll {
   // outside the limits.
   FreeRoll(const FreeRollOptions& options, const FreeRollInitial& initial, const std::string& key = "free_roll");
 
+  // The flow's aero moment at the initial state (N m), when it is known only after construction (the
+  // orchestration evaluates the initial flow first): starts the extrapolation and the energy account's
+  // trapezoid and sets the initial acceleration / sticking. Throws std::logic_error after the first predict().
+  void set_initial_aero_moment(double aero_moment);
   // Optional external moment M_ext(t, theta, rate) in N m, evaluated implicitly at t^{n+1}.
   void set_external_moment(std::function<double(double, double, double)> moment);
 
