@@ -25,8 +25,8 @@ Bdf bdf_coefficients(bool second_order, double dt, double dt_prev) {
   return {(1.0 + 2.0 * r) / (1.0 + r), -(1.0 + r), r * r / (1.0 + r)};
 }
 
-constexpr int kStateVersion = 1;
-constexpr std::size_t kStateSize = 39;
+constexpr int kStateVersion = 2;
+constexpr std::size_t kStateSize = 42;
 
 }  // namespace
 
@@ -53,6 +53,10 @@ std::string FreeRollOptions::validate(const std::string& key) const {
     return name("subiteration_tolerance") + ": must be > 0 rad (got " + number(subiteration_tolerance) + ")";
   if (max_subiterations < 1)
     return name("max_subiterations") + ": must be >= 1 (got " + std::to_string(max_subiterations) + ")";
+  if (relaxation != "aitken" && relaxation != "constant")
+    return name("relaxation") + ": must be \"aitken\" or \"constant\" (got \"" + relaxation + "\")";
+  if (!(initial_relaxation > 0.0 && initial_relaxation <= 1.0))
+    return name("initial_relaxation") + ": must be in (0, 1] (got " + number(initial_relaxation) + ")";
   return {};
 }
 
@@ -179,6 +183,9 @@ double FreeRoll::predict(double dt) {
   double extrapolated = moment_;
   if (have_moment_prev_) extrapolated = moment_ + (moment_ - moment_prev_) * dt / dt_prev_;
   pending_moment_ = extrapolated;
+  corrections_ = 0;
+  residual_prev_ = 0.0;
+  relaxation_prev_ = options_.initial_relaxation;
   pending_solution_ = solve_step(extrapolated);
   pending_ = true;
   return pending_solution_.theta;
@@ -186,10 +193,24 @@ double FreeRoll::predict(double dt) {
 
 double FreeRoll::correct(double aero_moment) {
   if (!pending_) throw std::logic_error("FreeRoll::correct: no step pending (call predict first)");
-  const Solution s = solve_step(aero_moment);
+  double input = aero_moment;
+  if (options_.coupling == "strong") {
+    const double residual = aero_moment - pending_moment_;
+    double w = options_.initial_relaxation;
+    if (corrections_ > 0 && options_.relaxation == "aitken") {
+      const double dr = residual - residual_prev_;
+      w = dr != 0.0 ? -relaxation_prev_ * residual_prev_ / dr : relaxation_prev_;
+      if (!std::isfinite(w) || w == 0.0) w = relaxation_prev_;
+    }
+    input = pending_moment_ + w * residual;
+    residual_prev_ = residual;
+    relaxation_prev_ = w;
+  }
+  ++corrections_;
+  const Solution s = solve_step(input);
   const double change = std::abs(s.theta - pending_solution_.theta);
   pending_solution_ = s;
-  pending_moment_ = aero_moment;
+  pending_moment_ = input;
   return change;
 }
 
@@ -244,7 +265,8 @@ std::vector<double> FreeRoll::state() const {
   std::vector<double> out{double(kStateVersion),
                           t_, theta_, rate_, accel_, theta_prev_, rate_prev_, moment_, moment_prev_, external_moment_,
                           dt_prev_, double(have_prev_), double(have_moment_prev_), double(stuck_), double(step_),
-                          double(pending_), dt_, pending_moment_,
+                          double(pending_), dt_, pending_moment_, double(corrections_), residual_prev_,
+                          relaxation_prev_,
                           s.theta, s.rate, s.accel, s.friction_sign, double(s.stuck), double(s.impact), s.impact_loss};
   for (const EnergyAccount* e : {&energy_, &energy0_})
     for (double v : {e->aero_work, e->external_work, e->friction_loss, e->impact_loss, e->kinetic, e->spring, e->time})
@@ -265,6 +287,7 @@ void FreeRoll::restore(const std::vector<double>& state) {
   have_prev_ = next() != 0.0; have_moment_prev_ = next() != 0.0; stuck_ = next() != 0.0;
   step_ = static_cast<long>(next());
   pending_ = next() != 0.0; dt_ = next(); pending_moment_ = next();
+  corrections_ = static_cast<int>(next()); residual_prev_ = next(); relaxation_prev_ = next();
   Solution& s = pending_solution_;
   s.theta = next(); s.rate = next(); s.accel = next(); s.friction_sign = next();
   s.stuck = next() != 0.0; s.impact = next() != 0.0; s.impact_loss = next();

@@ -214,6 +214,67 @@ TEST(FreeRoll, EnergyBalancePerCycleClosesToTheDiscretizationError) {
   }
 }
 
+// Strong coupling with the moment M = -k theta - c_a theta' of the guess (a spring and an aerodynamic
+// damping, as the flow returns them) must reproduce the monolithic implicit BDF2 solution (the same k, c_a
+// as options) for any step: with Aitken relaxation the sub-iteration converges where the plain fixed point
+// (contraction k dt^2 / (a0^2 I) + c_a dt / (a0 I) > 1) diverges. Reference: the monolithic run; tolerance
+// 1e-9 rad over 20 s (sub-iteration tolerance 1e-12 rad per step). Loose coupling is printed for the record
+// (it is explicit in the moment: stable only for small w dt and c_a dt / I; docs/verification/motion.md).
+TEST(FreeRoll, StrongCouplingMatchesTheMonolithicSolutionAtAnyStep) {
+  const double k = 4 * kPi * kPi, inertia = 1.0, theta0 = 0.1;
+  for (double ca : {0.0, 0.6, 6.0, 60.0}) {
+    for (double wdt : {0.05, 0.5, 2.0}) {
+      const double dt = wdt / std::sqrt(k / inertia);
+      const int steps = static_cast<int>(20.0 / dt);
+      FreeRollOptions monolithic_options;
+      monolithic_options.inertia = inertia;
+      monolithic_options.spring_stiffness = k;
+      monolithic_options.viscous_friction = ca;
+      FreeRoll monolithic(monolithic_options, {0.0, theta0, 0.0, 0.0});
+      double worst = 0.0;
+      int corrections[2] = {0, 0};
+      bool finite[3] = {true, true, true};
+      for (int variant = 0; variant < 3; ++variant) {  // strong aitken, strong constant, loose
+        FreeRollOptions options;
+        options.inertia = inertia;
+        options.coupling = variant == 2 ? "loose" : "strong";
+        options.relaxation = variant == 1 ? "constant" : "aitken";
+        options.subiteration_tolerance = 1e-12;
+        options.max_subiterations = 100;
+        FreeRoll roll(options, {0.0, theta0, 0.0, -k * theta0});
+        for (int n = 0; n < steps; ++n) {
+          roll.predict(dt);
+          for (int c = 1;; ++c) {
+            const AngleState g = roll.guess();
+            const double change = roll.correct(-k * g.theta - ca * g.rate);
+            if (variant < 2) ++corrections[variant];
+            if (roll.subiteration_done(change, c)) break;
+          }
+          roll.commit();
+          if (variant == 0) {
+            monolithic.predict(dt);
+            monolithic.correct(0.0);
+            monolithic.commit();
+            worst = std::max(worst, std::abs(roll.committed().theta - monolithic.committed().theta));
+          }
+          if (!(std::abs(roll.committed().theta) < 10 * theta0)) {  // diverged (or NaN)
+            finite[variant] = false;
+            break;
+          }
+        }
+      }
+      const auto per_step = [&](int v) {
+        return finite[v] ? std::to_string(double(corrections[v]) / steps).substr(0, 4) : std::string("diverged");
+      };
+      std::printf("c_a %5.1f w dt %4.2f: strong-aitken vs monolithic %.2e rad, corrections/step aitken %s, "
+                  "constant w = 1 %s; loose %s\n",
+                  ca, wdt, worst, per_step(0).c_str(), per_step(1).c_str(), finite[2] ? "stable" : "diverged");
+      EXPECT_TRUE(finite[0]);
+      EXPECT_LT(worst, 1e-9) << "c_a " << ca << " w dt " << wdt;
+    }
+  }
+}
+
 TEST(FreeRoll, ExternalMomentIsImplicitAndBookedAsExternalWork) {
   // The spring as option, as implicit callback, as coupled aero moment (strong): the same BDF2 solution.
   const Oscillator o;

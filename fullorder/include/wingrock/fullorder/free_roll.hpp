@@ -30,7 +30,12 @@
 //   correct(M^{n+1})   re-solves the step with the flow's moment; returns |change of theta^{n+1}|;
 //   loose coupling     one correct() per step, no flow re-solve (the flow's grid stays at the prediction);
 //   strong coupling    flow solve + correct() repeated until the change < subiteration_tolerance or
-//                      max_subiterations (subiteration_done() says when);
+//                      max_subiterations (subiteration_done() says when). The sub-iteration is a fixed
+//                      point M_in -> theta(M_in) -> flow -> M_out; plain (M_in <- M_out) it converges only
+//                      if |dM/dtheta| dt^2 / (a0^2 I) + |dM/dtheta'| dt / (a0 I) < 1 (light bodies, large
+//                      steps, strong aerodynamic damping break it), so the input moment is relaxed,
+//                      M_in <- M_in + w (M_out - M_in), w = initial_relaxation on the first correction and
+//                      Aitken's dynamic w (for one degree of freedom: the secant method) after it;
 //   commit()           accepts the step: shifts the history, books the energy.
 // state()/restore() carry everything (history, moments, energy, the pending step) as doubles, so a
 // resumed run reproduces the uninterrupted one bit for bit.
@@ -65,6 +70,8 @@ struct FreeRollOptions {
   std::string coupling = "strong";   // "loose" | "strong"
   double subiteration_tolerance = 1e-8;  // rad, strong coupling: stop when |change of theta^{n+1}| < this
   int max_subiterations = 20;        // strong coupling: at most this many corrections per step (>= 1)
+  std::string relaxation = "aitken";  // strong coupling: "aitken" (dynamic) | "constant" (initial_relaxation)
+  double initial_relaxation = 1.0;    // (0, 1]: w of the first correction of a step (and every one if constant)
 
   // Empty when valid; otherwise names the option (under `key`, e.g. "motion.wing") and the constraint,
   // e.g. "motion.wing.inertia: free_roll needs inertia > 0 kg m^2 (got 0)".
@@ -116,7 +123,8 @@ class FreeRoll {
   // Starts step n -> n+1 of length dt (s, > 0) and returns the predicted theta^{n+1}. Throws
   // std::logic_error if the previous step was not committed.
   double predict(double dt);
-  // Re-solves the pending step with the aero moment at t^{n+1} (N m); returns |change of theta^{n+1}|.
+  // Re-solves the pending step with the aero moment at t^{n+1} (N m) — as given (loose) or relaxed
+  // (strong, see above); returns |change of theta^{n+1}|.
   double correct(double aero_moment);
   // Whether a step that has had `corrections` corrections, the last one changing theta by `change`, is done:
   // loose -> after one; strong -> change < tolerance or corrections >= max_subiterations.
@@ -167,7 +175,10 @@ class FreeRoll {
   // pending step
   bool pending_ = false;
   double dt_ = 0.0;
-  double pending_moment_ = 0.0;
+  double pending_moment_ = 0.0;  // the (relaxed) input moment of the pending solution
+  int corrections_ = 0;          // of the pending step
+  double residual_prev_ = 0.0;   // M_out - M_in of the previous correction (Aitken)
+  double relaxation_prev_ = 1.0;
   Solution pending_solution_{};
   EnergyAccount energy_, energy0_;
 };
