@@ -52,32 +52,40 @@ void coupled_step(FreeRoll& roll, double dt, const std::function<double(double)>
   roll.commit();
 }
 
-// Max |theta - exact| over [0, 2 s] of the spring-damper with `steps` steps.
-double decay_error(const std::string& coupling, int steps) {
+// Max |theta - exact| over [0, 2 s] of the spring-damper with `steps` steps: the spring always through the
+// coupling; the damper as bearing friction (an option) or also through the coupling (an aerodynamic
+// damping -c theta' evaluated at the predicted / corrected rate, as the flow's moment would depend on it).
+double decay_error(const std::string& coupling, int steps, bool coupled_damping) {
   const Oscillator o;
   FreeRollOptions options;
   options.inertia = o.inertia;
-  options.viscous_friction = o.damping();
+  options.viscous_friction = coupled_damping ? 0.0 : o.damping();
   options.coupling = coupling;
   options.subiteration_tolerance = 1e-13;
-  const auto spring = [&](double theta) { return -o.stiffness * theta; };
-  FreeRoll roll(options, {0.0, o.theta0, 0.0, spring(o.theta0)});
+  FreeRoll roll(options, {0.0, o.theta0, 0.0, -o.stiffness * o.theta0});
   const double dt = 2.0 / steps;
+  const double c = coupled_damping ? o.damping() : 0.0;
   double error = 0.0;
   for (int n = 1; n <= steps; ++n) {
-    coupled_step(roll, dt, spring);
+    roll.predict(dt);
+    for (int corrections = 1;; ++corrections) {
+      const AngleState g = roll.guess();
+      if (roll.subiteration_done(roll.correct(-o.stiffness * g.theta - c * g.rate), corrections)) break;
+    }
+    roll.commit();
     error = std::max(error, std::abs(roll.committed().theta - o.theta(n * dt)));
   }
   return error;
 }
 
 TEST(FreeRoll, SpringDamperDecayConvergesAtSecondOrder) {
-  for (const char* coupling : {"strong", "loose"}) {
+  for (const char* coupling : {"strong", "loose"}) for (bool coupled_damping : {false, true}) {
     std::vector<double> errors;
-    for (int steps : {200, 400, 800, 1600}) errors.push_back(decay_error(coupling, steps));
+    for (int steps : {200, 400, 800, 1600}) errors.push_back(decay_error(coupling, steps, coupled_damping));
     for (std::size_t i = 1; i < errors.size(); ++i) {
       const double order = std::log2(errors[i - 1] / errors[i]);
-      std::printf("%s coupling: steps %d error %.3e order %.3f\n", coupling, 200 << i, errors[i], order);
+      std::printf("%s coupling, damping %s: steps %d error %.3e order %.3f\n", coupling,
+                  coupled_damping ? "coupled" : "bearing", 200 << i, errors[i], order);
       // BDF2 (one BDF1 start step): order 2 within 0.1 on these resolved steps (20-160 per period).
       EXPECT_NEAR(order, 2.0, 0.1) << coupling << " refinement " << i;
     }
@@ -92,6 +100,8 @@ struct CoulombRun {
   double final_theta = 0.0;
   double stuck_time = -1.0;
   bool moved_after_sticking = false;
+  double friction_loss = 0.0;  // J, whole run
+  double balance = 0.0;        // J, whole run
 };
 
 CoulombRun coulomb_run(int steps_per_second) {
@@ -120,6 +130,8 @@ CoulombRun coulomb_run(int steps_per_second) {
     if (s.rate != 0.0) extreme = s.theta;  // restart the search for the next extreme after the turn
     previous_rate = s.rate;
   }
+  run.friction_loss = roll.energy().friction_loss;
+  run.balance = roll.energy().balance_since(roll.initial_energy());
   return run;
 }
 
@@ -142,6 +154,13 @@ TEST(FreeRoll, CoulombFrictionDecaysLinearlyAndSticks) {
     // Time of sticking: within 5 steps (the detection above needs two steps at rest; measured 4).
     EXPECT_NEAR(run.stuck_time, 2.5, 5.0 / rate) << rate;
     EXPECT_FALSE(run.moved_after_sticking) << rate;
+    // Energy: the spring energy lost, 1/2 k (0.53^2 - 0.03^2), is all dissipated by M_c |dtheta| (exact:
+    // M_c times the path length 0.96 + 0.76 + 0.56 + 0.36 + 0.16 = 2.8 rad); measured relative errors 7e-5,
+    // 2e-5, 4e-6: tolerance 1e-3 (1000 / rate)^2 relative.
+    const double k = 4 * kPi * kPi, exact_loss = 0.5 * k * (0.53 * 0.53 - 0.03 * 0.03);
+    std::printf("  friction loss %.6f J (exact %.6f), balance %.2e J\n", run.friction_loss, exact_loss, run.balance);
+    EXPECT_NEAR(run.friction_loss, exact_loss, 1e-3 * exact_loss * std::pow(1000.0 / rate, 2));
+    EXPECT_LT(std::abs(run.balance), 1e-3 * exact_loss * std::pow(1000.0 / rate, 2));
   }
 }
 
