@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 namespace wingrock::fullorder {
@@ -291,6 +292,66 @@ TEST(FreeRoll, StrongCouplingMatchesTheMonolithicSolutionAtAnyStep) {
       EXPECT_TRUE(finite[0]);
       EXPECT_LT(worst, 1e-9) << "c_a " << ca << " w dt " << wdt;
     }
+  }
+}
+
+// Loose coupling is explicit in the moment: its stability limit, for M = -k theta - c_a theta' supplied
+// through the coupling, measured by long runs (bisection on growth over 4000 steps) against the spectral
+// radius of the step map derived by hand: BDF2 on (theta, omega) with the moment 2 M^n - M^{n-1} in the
+// prediction and M(predicted state) in the one correction, state (theta, omega, M) at n and n-1.
+// Tolerance 2 % on the limit (growth near the limit is slow, so the run-based bisection is approximate).
+double loose_spectral_radius(double k, double ca, double dt) {
+  const double a0 = 1.5, a1 = -2.0, a2 = 0.5, inertia = 1.0;
+  // z = (theta^n, theta^{n-1}, omega^n, omega^{n-1}, M^n, M^{n-1}); one BDF2 solve for input moment m:
+  // omega = (m dt / I - a1 omega^n - a2 omega^{n-1}) / a0, theta = (dt omega - a1 theta^n - a2 theta^{n-1}) / a0.
+  Eigen::Matrix<double, 6, 6> map;
+  for (int j = 0; j < 6; ++j) {
+    Eigen::Matrix<double, 6, 1> z = Eigen::Matrix<double, 6, 1>::Zero();
+    z[j] = 1.0;
+    const auto solve = [&](double m, double& theta, double& omega) {
+      omega = (m * dt / inertia - a1 * z[2] - a2 * z[3]) / a0;
+      theta = (dt * omega - a1 * z[0] - a2 * z[1]) / a0;
+    };
+    double tp, wp, tc, wc;
+    solve(2 * z[4] - z[5], tp, wp);
+    const double m = -k * tp - ca * wp;
+    solve(m, tc, wc);
+    map.col(j) << tc, z[0], wc, z[2], m, z[4];
+  }
+  return map.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+bool loose_run_stays_bounded(double k, double ca, double dt) {
+  FreeRollOptions options;
+  options.inertia = 1.0;
+  options.coupling = "loose";
+  FreeRoll roll(options, {0.0, 0.1, 0.1, -k * 0.1 - ca * 0.1});
+  for (int n = 0; n < 4000; ++n) {
+    roll.predict(dt);
+    const AngleState g = roll.guess();
+    roll.correct(-k * g.theta - ca * g.rate);
+    roll.commit();
+  }
+  return std::abs(roll.committed().theta) < 1.0;
+}
+
+TEST(FreeRoll, LooseCouplingStabilityLimitMatchesTheStepMap) {
+  const auto bisect = [](const std::function<bool(double)>& stable) {
+    double lo = 0.01, hi = 4.0;
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (stable(mid) ? lo : hi) = mid;
+    }
+    return lo;
+  };
+  // Spring only (k = 1, so w dt = dt), damping only (c_a = 1, I = 1, so c_a dt / I = dt).
+  for (int variant = 0; variant < 2; ++variant) {
+    const double k = variant == 0 ? 1.0 : 0.0, ca = variant == 0 ? 0.0 : 1.0;
+    const double by_map = bisect([&](double dt) { return loose_spectral_radius(k, ca, dt) <= 1.0 + 1e-12; });
+    const double by_runs = bisect([&](double dt) { return loose_run_stays_bounded(k, ca, dt); });
+    std::printf("loose coupling stability limit, %s: %.4f (step map), %.4f (runs)\n",
+                variant == 0 ? "spring only, w dt" : "damping only, c_a dt / I", by_map, by_runs);
+    EXPECT_NEAR(by_runs, by_map, 0.02 * by_map);
   }
 }
 
