@@ -4,8 +4,9 @@
 # Results and the commands that produced them: docs/verification/openfoam-overset.md.
 #
 #   scripts/openfoam-overset-roll.sh [--build DIR] [--case DIR] [--mode overset|whole] [--level coarse]
-#       [--steps-per-cycle 100] [--cycles 2] [--steps N] [--procs 1] [--outer 2] [--ddt backward]
-#       [--method inverseDistance] [--extent UP,DOWN,LAT,VERT] [--move-steps 10] [--prepare-only]
+#       [--steps-per-cycle 100] [--cycles 2] [--steps N] [--procs 1] [--outer 3] [--relax 0.3,0.7] [--ddt backward]
+#       [--method inverseDistance] [--extent UP,DOWN,LAT,VERT] [--move-steps 10] [--startup 20]
+#       [--prepare-only]
 #
 # Case (agreed with the wingrock unsteady example examples/fullorder/delta80-forced-roll-openfoam-match):
 # seed 002's 80-deg delta wing, sharp edges, coarse level; Euler (mu = 0); M = 0.2, p = 101325 Pa,
@@ -14,6 +15,10 @@
 # f = 1 Hz * V / (25 m/s) = 2.722 Hz (seed 002's reduced frequency); --steps-per-cycle steps per cycle,
 # --cycles cycles (costs and the Fourier coefficients are those of the last one); --steps N stops after N
 # steps (a sanity run, or a cycle too long to run whole: the per-step cost is then what is reported).
+# Start-up: the impulsive start from the uniform stream at the full step diverges in the first step
+# (negative temperature at the sharp edges; Courant numbers up to ~600 in the thin cells of the wing-layer
+# sheet), so the first step is dt / --startup and the step grows by 1.2 per step to dt (~17 steps for 20);
+# --startup 1 starts at dt. The costs are measured over the last --steps-per-cycle steps (at dt).
 #
 # Modes:
 #   overset  the near-body grid (delta_wing_mesh.hpp, small outer extent, patch "overset") rolls inside a
@@ -23,7 +28,8 @@
 #            overRhoPimpleDyMFoam, overset stencil --method (inverseDistance or cellVolumeWeight).
 #   whole    the delta80 sharp grid with the preset's large extent rolls rigidly (dynamicMotionSolverFvMesh,
 #            the same motion function on a zone of all cells), rhoPimpleFoam.
-# Both: PIMPLE with --outer outer correctors, 2 pressure correctors, linearUpwind, --ddt (backward = BDF2).
+# Both: PIMPLE with --outer outer correctors (the ones before the last under-relaxed by --relax P,UE: p
+# by P, the U and e equations by UE), 2 pressure correctors, linearUpwind, --ddt (backward = BDF2).
 #
 # Output in CASE (default build-openfoam/openfoam-roll-<mode>): cl.csv (time_s, phi_deg, Cl),
 # summary.json (cells, costs per step and per cycle, us per cell per step, overset cell counts, the
@@ -44,12 +50,16 @@ steps_per_cycle=100
 cycles=2
 steps=""
 procs=1
-n_outer=2
+n_outer=3
+relax_p=0.3
+relax_ue=0.7
 ddt=backward
 method=inverseDistance
 extent="0.25,0.35,0.35,0.3"
 move_steps=10
 prepare_only=0
+startup=20
+incompressible=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -61,11 +71,14 @@ while [ $# -gt 0 ]; do
     --steps) steps="$2"; shift 2 ;;
     --procs) procs="$2"; shift 2 ;;
     --outer) n_outer="$2"; shift 2 ;;
+    --relax) relax_p="${2%,*}"; relax_ue="${2#*,}"; shift 2 ;;
     --ddt) ddt="$2"; shift 2 ;;
     --method) method="$2"; shift 2 ;;
     --extent) extent="$2"; shift 2 ;;
     --move-steps) move_steps="$2"; shift 2 ;;
     --prepare-only) prepare_only=1; shift ;;
+    --startup) startup="$2"; shift 2 ;;
+    --incompressible) incompressible=1; shift ;;
     *) echo "openfoam-overset-roll: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
@@ -104,6 +117,11 @@ print(f"{v:.10g} {v*math.cos(alpha):.10g} {v*math.sin(alpha):.10g} {f:.10g} {2*m
       f"{dt:.10g} {q:.10g} {0.5*span*chord:.10g} {span:.10g} {n*dt:.10g} {n}")
 EOF
 )"
+if [ "$startup" -gt 1 ]; then
+  adjust=yes; dt0=$(python3 -c "print($dt / $startup)")
+else
+  adjust=no; dt0=$dt
+fi
 echo "openfoam-overset-roll: mode $mode, V = $v_inf m/s, f = $freq Hz, dt = $dt s, $n_steps steps"
 
 rm -rf "$case_dir"
@@ -113,8 +131,11 @@ meshes="$case_dir/meshes"
 fill() {  # fill TEMPLATE > OUT with this run's values
   sed -e "s/@P_INF@/101325/g" -e "s/@T_INF@/288.15/g" -e "s/@U_INF@/($ux 0 $uz)/g" \
       -e "s/@AMPLITUDE_DEG@/5/g" -e "s/@OMEGA@/$omega/g" -e "s/@END_TIME@/$t_end/g" -e "s/@DELTA_T@/$dt/g" \
+      -e "s/@DELTA_T0@/$dt0/g" -e "s/@ADJUST_TIME_STEP@/$adjust/g" \
       -e "s/@WRITE_INTERVAL@/$n_steps/g" -e "s/@DDT_SCHEME@/$ddt/g" -e "s/@OVERSET_METHOD@/$method/g" \
       -e "s/@N_OUTER@/$n_outer/g" -e "s/@RESIDUAL_CONTROL@//g" \
+      -e "s/@P_SOLVER@/$p_solver/g" \
+      -e "s/@FORCES_RHO@/$forces_rho/g" -e "s/@RHO_INF@/$rho_inf/g" -e "s/@P_REF@/$p_ref/g" -e "s/@RELAX_P@/$relax_p/g" -e "s/@RELAX_UE@/$relax_ue/g" \
       -e "s/@SEARCH_BOX@/-0.6 -0.6 -0.6) (2.0 0.6 0.6/g" -e "s/@SEARCH_DIVISIONS@/260 120 120/g" \
       -e "s/@SOLVER@/$solver/g" -e "s/@DYNAMIC_FV_MESH@/$dynamic_mesh/g" -e "s/@MOVING_ZONE@/$moving_zone/g" \
       -e "s/@ZONE@/${zone:-none}/g" "$1" > "$2"
@@ -122,13 +143,23 @@ fill() {  # fill TEMPLATE > OUT with this run's values
 
 if [ "$mode" = overset ]; then
   solver=overRhoPimpleDyMFoam; dynamic_mesh=dynamicOversetFvMesh; moving_zone=nearbody
+  p_solver="solver PBiCGStab; preconditioner DILU;"
   components=(background nearbody)
   "$exporter" "$meshes" --level "$level" --extent "$extent" | tee "$case_dir/log.export"
 else
   solver=rhoPimpleFoam; dynamic_mesh=dynamicMotionSolverFvMesh; moving_zone=single
+  p_solver="solver GAMG; smoother GaussSeidel;"
   components=(single)
   "$exporter" "$meshes" --level "$level" --extent "$extent" --single | tee "$case_dir/log.export"
 fi
+
+if [ "$incompressible" = 1 ]; then
+  solver=${solver/Rho/}; solver=${solver/rhoPimpleFoam/pimpleFoam}
+  forces_rho=rhoInf; p_ref=0
+else
+  forces_rho=rho; p_ref=101325
+fi
+rho_inf=$(python3 -c "print(101325 / (287.058 * 288.15))")
 
 # Each component: system files, its cell zone (topoSet); the near-body grid's outer patch becomes "overset".
 for zone in "${components[@]}"; do
@@ -158,6 +189,11 @@ zone=""
 for f in controlDict fvSchemes fvSolution setFieldsDict; do fill "$templates/system/$f" "$case_dir/system/$f"; done
 for f in thermophysicalProperties turbulenceProperties dynamicMeshDict; do fill "$templates/constant/$f" "$case_dir/constant/$f"; done
 for f in p U T zoneID; do fill "$templates/0.orig/$f" "$case_dir/0/$f"; done
+if [ "$incompressible" = 1 ]; then
+  fill "$templates/0.orig/p.incompressible" "$case_dir/0/p"
+  fill "$templates/constant/transportProperties" "$case_dir/constant/transportProperties"
+  rm -f "$case_dir/0/T" "$case_dir/constant/thermophysicalProperties"
+fi
 cat > "$case_dir/system/decomposeParDict" <<EOF
 FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }
 numberOfSubdomains $procs;
@@ -182,18 +218,24 @@ cells=$(sed -n 's/^ *cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -1)
 echo "openfoam-overset-roll: $cells cells; checkMesh: $(grep -E '^(Mesh OK|Failed)' log.checkMesh | head -1)"
 [ "$prepare_only" = 0 ] || exit 0
 
-# The cost of one mesh update (rigid motion + overset stencil update; the solver makes one per step) alone:
-# moveDynamicMesh updates the mesh once per PIMPLE outer iteration and checks the mesh every step, so two
-# runs of --move-steps steps with 1 and 3 outer iterations differ by exactly 2 updates per step.
+# The cost of one mesh update (rigid motion + overset stencil update; the solver makes one per step) alone,
+# by moveDynamicMesh for --move-steps steps: it updates the mesh once per PIMPLE outer iteration and checks
+# the mesh every step, so the update costs (run with 1 outer iteration) - (the same on a static mesh, which
+# only checks it); a run with 3 outer iterations is reported as well.
 if [ "$move_steps" -gt 0 ]; then
-  for outer in 1 3; do
+  for run in static 1 3; do
     rm -rf "$case_dir/move" && mkdir -p "$case_dir/move"
     cp -r constant system 0 "$case_dir/move/"
     sed -i -e "s/^endTime .*/endTime         $(python3 -c "print($dt*$move_steps)");/" \
            -e "s/^writeInterval .*/writeInterval   100000;/" "$case_dir/move/system/controlDict"
+    outer=$run
+    if [ "$run" = static ]; then
+      outer=1
+      sed -i -e "s/^dynamicFvMesh .*/dynamicFvMesh       staticFvMesh;/" "$case_dir/move/constant/dynamicMeshDict"
+    fi
     sed -i -e "s/^\( *nOuterCorrectors\) .*/\1 $outer;/" "$case_dir/move/system/fvSolution"
-    (cd "$case_dir/move" && nice -n 10 moveDynamicMesh -noFunctionObjects > "../log.moveDynamicMesh.$outer" 2>&1) ||
-      echo "openfoam-overset-roll: moveDynamicMesh failed (see $case_dir/log.moveDynamicMesh.$outer); no update cost" >&2
+    (cd "$case_dir/move" && nice -n 10 moveDynamicMesh -noFunctionObjects > "../log.moveDynamicMesh.$run" 2>&1) ||
+      echo "openfoam-overset-roll: moveDynamicMesh failed (see $case_dir/log.moveDynamicMesh.$run); no update cost" >&2
   done
   rm -rf "$case_dir/move"
 fi
@@ -208,7 +250,7 @@ fi
 end=$(date +%s.%N)
 python3 "$templates/postprocess.py" summary "$case_dir" --log "log.$solver" --cells "$cells" --period "$period" \
   --steps-per-cycle "$steps_per_cycle" --amplitude-deg 5 --q "$q" --area "$area" --span "$span" \
-  --move-logs log.moveDynamicMesh.1,log.moveDynamicMesh.3 --csv cl.csv --json summary.json > /dev/null
+  --move-logs log.moveDynamicMesh.static,log.moveDynamicMesh.1,log.moveDynamicMesh.3 --csv cl.csv --json summary.json > /dev/null
 python3 - summary.json "$mode" "$procs" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))

@@ -7,9 +7,9 @@
 
 summary reads the forces function object's moment file (postProcessing/forces/0/moment.dat, or the
 older forces.dat), the solver log (ExecutionTime / ClockTime after every step, the "Overset analysis"
-cell counts) and, when given, the logs of moveDynamicMesh on the same case with 1 and 3 mesh updates per step (half
-their difference is the cost of one update: rigid motion plus the overset stencil update). Rolling moment: body x is mesh -x, so L = -M_x(mesh) and
-Cl = L / (q S b) (fullorder/forces.hpp). phi(t) = A sin(2 pi t / T) is the prescribed roll angle. Costs are
+cell counts) and, when given, the logs of moveDynamicMesh on the same case on a static mesh and with 1 and 3 mesh updates
+per step (1 update - static = the cost of one update: rigid motion plus the overset stencil update). Rolling moment: body x is mesh -x, so L = -M_x(mesh) and
+Cl = L / (q S b) (fullorder/forces.hpp); CL = lift / (q S) is written too (the column after Cl). phi(t) = A sin(2 pi t / T) is the prescribed roll angle. Costs are
 those of the last simulated cycle (the first is the start-up transient); the step count of a cycle comes
 from the log, so a short run reports per-step costs over whatever steps it made.
 """
@@ -22,25 +22,32 @@ import re
 import sys
 
 
-def read_moments(case):
-    """(times, Mx) from the forces function object, the last write of every time kept."""
-    files = sorted(glob.glob(os.path.join(case, "postProcessing", "forces", "*", "moment.dat")))
-    column = 1
-    if not files:
-        files = sorted(glob.glob(os.path.join(case, "postProcessing", "forces", "*", "forces.dat")))
-        column = 10  # t, force total/pressure/viscous (9), then moment total x
-    if not files:
+def read_forces(case):
+    """(times, total force, total moment) in mesh axes from the forces function object, the last write of
+    every time kept (v1912 writes force.dat and moment.dat; older versions one forces.dat)."""
+    base = os.path.join(case, "postProcessing", "forces")
+    split = sorted(glob.glob(os.path.join(base, "*", "moment.dat")))
+    sources = [(split, 1, sorted(glob.glob(os.path.join(base, "*", "force.dat"))), 1)] if split else \
+              [(sorted(glob.glob(os.path.join(base, "*", "forces.dat"))), 10, None, 1)]
+    moment_files, m_col, force_files, f_col = sources[0]
+    if not moment_files:
         raise SystemExit(f"postprocess: no postProcessing/forces/*/moment.dat or forces.dat in {case}")
-    rows = {}
-    for name in files:
-        with open(name) as f:
-            for line in f:
-                if line.startswith("#") or not line.strip():
-                    continue
-                values = [float(v) for v in re.sub(r"[()]", " ", line).split()]
-                rows[values[0]] = values[column]
-    times = sorted(rows)
-    return times, [rows[t] for t in times]
+
+    def table(files, column):
+        rows = {}
+        for name in files:
+            with open(name) as f:
+                for line in f:
+                    if line.startswith("#") or not line.strip():
+                        continue
+                    values = [float(v) for v in re.sub(r"[()]", " ", line).split()]
+                    rows[values[0]] = values[column:column + 3]
+        return rows
+
+    moments = table(moment_files, m_col)
+    forces = table(force_files if force_files else moment_files, f_col)
+    times = sorted(moments)
+    return times, [forces.get(t, [math.nan] * 3) for t in times], [moments[t] for t in times]
 
 
 def read_log(path):
@@ -86,13 +93,17 @@ def summary(a):
     steps, counts = read_log(a.log)
     if len(steps) < 2:
         raise SystemExit(f"postprocess: fewer than 2 time steps in {a.log}")
-    times, mx = read_moments(a.case)
+    times, force, moment = read_forces(a.case)
+    alpha = math.radians(a.alpha_deg)
+    cl = [-m[0] / (a.q * a.area * a.span) for m in moment]
+    # lift along e_L = (-sin a, 0, cos a) of the mesh axes (fullorder/forces.hpp), for the check against
+    # the steady CL
+    lift = [(-math.sin(alpha) * f[0] + math.cos(alpha) * f[2]) / (a.q * a.area) for f in force]
     with open(a.csv, "w") as out:
-        out.write("time_s,phi_deg,Cl\n")
-        for t, m in zip(times, mx):
+        out.write("time_s,phi_deg,Cl,CL\n")
+        for t, c, l in zip(times, cl, lift):
             phi = a.amplitude_deg * math.sin(2.0 * math.pi * t / a.period)
-            out.write(f"{t:.9g},{phi:.9g},{-m / (a.q * a.area * a.span):.9g}\n")
-    cl = [-m / (a.q * a.area * a.span) for m in mx]
+            out.write(f"{t:.9g},{phi:.9g},{c:.9g},{l:.9g}\n")
 
     n = len(steps)
     per_cycle = a.steps_per_cycle
@@ -132,10 +143,10 @@ def summary(a):
             "min_interpolated": min(c.get("interpolated", 0) for c in counts),
         }
     if a.move_logs:
-        one, three = (move_cost(os.path.join(a.case, p)) for p in a.move_logs.split(","))
-        if one is not None and three is not None:
-            c = 0.5 * (three - one)  # 1 and 3 updates per step, the same mesh check
-            result["moveDynamicMesh_cpu_s_per_step"] = {"1_update": one, "3_updates": three}
+        static, one, three = (move_cost(os.path.join(a.case, p)) for p in a.move_logs.split(","))
+        if static is not None and one is not None:
+            c = one - static  # the same mesh check each step; one update per step on the moving mesh
+            result["moveDynamicMesh_cpu_s_per_step"] = {"static": static, "1_update": one, "3_updates": three}
             result["overset_update_cpu_s_per_step"] = c
             result["overset_update_fraction_of_step"] = c / result["cpu_s_per_step"]
     # Cl at phi = 0 (t = k T / 2) by linear interpolation, and the first harmonic of the last cycle
@@ -145,7 +156,8 @@ def summary(a):
         tk = k * 0.5 * a.period
         if k > 0 and times[i - 1] < tk <= times[i]:
             w = (tk - times[i - 1]) / (times[i] - times[i - 1])
-            zero.append({"time_s": tk, "Cl": cl[i - 1] + w * (cl[i] - cl[i - 1])})
+            zero.append({"time_s": tk, "Cl": cl[i - 1] + w * (cl[i] - cl[i - 1]),
+                         "CL": lift[i - 1] + w * (lift[i] - lift[i - 1])})
     result["Cl_at_phi0"] = zero
     t_end = times[-1]
     window = [(t, c) for t, c in zip(times, cl) if t > t_end - a.period * (1 - 1e-9)]
@@ -197,7 +209,8 @@ def main():
     s.add_argument("--q", type=float, required=True)
     s.add_argument("--area", type=float, required=True)
     s.add_argument("--span", type=float, required=True)
-    s.add_argument("--move-logs", help="the moveDynamicMesh logs with 1 and 3 updates per step, comma-separated")
+    s.add_argument("--alpha-deg", type=float, default=20.0)
+    s.add_argument("--move-logs", help="the moveDynamicMesh logs: static, 1 and 3 updates per step, comma-separated")
     s.add_argument("--csv", required=True)
     s.add_argument("--json", required=True)
     g = sub.add_parser("plot")
