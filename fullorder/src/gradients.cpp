@@ -16,13 +16,27 @@ double weight_of(const Vec3& dx) { return 1.0 / (dx[0] * dx[0] + dx[1] * dx[1] +
 }  // namespace
 
 LeastSquaresGradients::LeastSquaresGradients(const Mesh& mesh, GradientStencil stencil,
-                                             const std::vector<bool>& use_boundary_face) {
+                                             const std::vector<bool>& use_boundary_face,
+                                             const std::vector<bool>& at_projection) {
   const Index nc = mesh.num_cells(), nf = mesh.num_faces(), ni = mesh.num_interior_faces();
   const std::size_t nb = static_cast<std::size_t>(nf - ni);
   if (!use_boundary_face.empty() && use_boundary_face.size() != nb)
     throw MeshError("least-squares gradient: one flag per boundary face expected");
+  if (!at_projection.empty() && at_projection.size() != nb)
+    throw MeshError("least-squares gradient: one projection flag per boundary face expected");
   const auto centres = mesh.cell_centroids();
-  const auto faces = mesh.face_centroids();
+  const auto face_centroids = mesh.face_centroids();
+  // The data point of each boundary face (index f - ni; interior entries unused).
+  std::vector<Vec3> faces(face_centroids.begin(), face_centroids.end());
+  for (std::size_t b = 0; b < at_projection.size(); ++b) {
+    if (!at_projection[b]) continue;
+    const std::size_t f = b + static_cast<std::size_t>(ni);
+    const Vec3& s = mesh.face_area_vectors()[f];
+    const Vec3& xc = centres[static_cast<std::size_t>(mesh.face_owner(static_cast<Index>(f)))];
+    const double s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+    const double t = ((faces[f][0] - xc[0]) * s[0] + (faces[f][1] - xc[1]) * s[1] + (faces[f][2] - xc[2]) * s[2]) / s2;
+    faces[f] = {xc[0] + t * s[0], xc[1] + t * s[1], xc[2] + t * s[2]};
+  }
 
   // Neighbour lists.
   std::vector<std::vector<Index>> lists(static_cast<std::size_t>(nc));

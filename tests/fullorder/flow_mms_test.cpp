@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -18,16 +20,26 @@ namespace {
 
 constexpr double kLength = 1.0;
 
+// Study switches (environment, for the disabled studies): MMS_THICKNESS=fixed keeps the layer 0.05 thick
+// on every level instead of one in-plane spacing.
+bool fixed_thickness() {
+  const char* t = std::getenv("MMS_THICKNESS");
+  return t != nullptr && std::string(t) == "fixed";
+}
+
 BlockMeshSpec spec_for(int n, BlockCellShape shape) {
   BlockMeshSpec spec;
   spec.ni = n;
   spec.nj = n;
   spec.nk = 1;
   spec.shape = shape;
-  // Smooth distortion of the unit square (Jacobian > 0), one cell thick in z.
-  spec.map = [](double x, double y, double z) {
+  // Smooth distortion of the unit square (Jacobian > 0), one cell thick in z. The thickness is one
+  // in-plane spacing so that every level is the same mesh scaled (a systematic refinement: the cell shapes,
+  // hence the constant of the truncation error, do not change with n).
+  const double thickness = fixed_thickness() ? 0.05 : kLength / n;
+  spec.map = [thickness](double x, double y, double z) {
     return Vec3{x + 0.05 * std::sin(2.0 * std::numbers::pi * y), y + 0.05 * std::sin(2.0 * std::numbers::pi * x),
-                0.05 * z};
+                thickness * z};
   };
   return spec;
 }
@@ -45,7 +57,10 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
   options.flux = flux;
   options.model = mu > 0.0 ? FlowModel::navier_stokes : FlowModel::euler;
   options.limiter = false;  // smooth solution: the limiter would only clip extrema
+  if (const char* lm = std::getenv("MMS_LOW_MACH")) options.flux_options.low_mach = std::string(lm) != "0";
   if (shape == BlockCellShape::tetra) options.gradient_stencil = GradientStencil::vertex;
+  if (const char* st = std::getenv("MMS_STENCIL"))
+    options.gradient_stencil = std::string(st) == "face" ? GradientStencil::face : GradientStencil::vertex;
   FlowResidual residual(mesh, gas, reference, b, options);
   std::vector<FlowVector> outside;
   for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
@@ -126,6 +141,30 @@ TEST_P(FlowMms, ObservedOrderIsSecond) {
 INSTANTIATE_TEST_SUITE_P(DistortedHexahedra, FlowMms,
                          ::testing::Values(Case{BlockCellShape::hexa, "roe", 0.0}, Case{BlockCellShape::hexa, "roe", 10.0}),
                          [](const auto& info) { return std::string(info.param.mu > 0.0 ? "navier_stokes" : "euler"); });
+
+// Study driver: MMS_SHAPE = hexa | tetra | prism | pyramid, MMS_MU (Pa s), MMS_LEVELS = "12,24,48,96",
+// plus the switches above; prints the errors and the order of every pair.
+TEST(FlowMmsStudy, DISABLED_Levels) {
+  const std::string shape_name = std::getenv("MMS_SHAPE") ? std::getenv("MMS_SHAPE") : "tetra";
+  const BlockCellShape shape = shape_name == "hexa"    ? BlockCellShape::hexa
+                               : shape_name == "prism" ? BlockCellShape::prism
+                               : shape_name == "pyramid" ? BlockCellShape::pyramid
+                                                         : BlockCellShape::tetra;
+  const double mu = std::getenv("MMS_MU") ? std::atof(std::getenv("MMS_MU")) : 0.0;
+  std::vector<int> levels;
+  for (std::string l = std::getenv("MMS_LEVELS") ? std::getenv("MMS_LEVELS") : "12,24,48"; !l.empty();) {
+    const auto comma = l.find(',');
+    levels.push_back(std::atoi(l.substr(0, comma).c_str()));
+    l = comma == std::string::npos ? "" : l.substr(comma + 1);
+  }
+  std::vector<std::pair<double, double>> e;
+  for (int n : levels) {
+    e.push_back(solve_and_measure(n, shape, "roe", mu));
+    if (e.size() > 1)
+      std::printf("  order %d -> %d: rho %.3f  p %.3f\n", levels[e.size() - 2], n,
+                  std::log2(e[e.size() - 2].first / e.back().first), std::log2(e[e.size() - 2].second / e.back().second));
+  }
+}
 
 }  // namespace
 }  // namespace wingrock::fullorder

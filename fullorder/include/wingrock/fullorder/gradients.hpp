@@ -26,8 +26,16 @@ class LeastSquaresGradients {
   // `use_boundary_face`: one flag per boundary face (face order from num_interior_faces()), empty = all;
   // a cell whose stencil without its unflagged boundary faces is rank deficient falls back to all of
   // them. Throws MeshError naming the cell if a normal matrix is singular even then.
+  //
+  // `at_projection`: one flag per boundary face, empty = none. A flagged face's data point is the
+  // projection of its owner's centre onto the face plane, x_c + ((x_f - x_c) . n) n, instead of the face
+  // centroid: for a face whose value is the owner's own state made to satisfy the condition (a symmetry
+  // plane's slip state of the cell-centre value) that is where the value is right to O(h^2) for a solution
+  // symmetric about the plane. At the face centroid it would be O(h) off wherever the centroid is not
+  // straight across from the cell centre (tetrahedra, prisms), and the gradient O(1) wrong.
   explicit LeastSquaresGradients(const Mesh& mesh, GradientStencil stencil = GradientStencil::face,
-                                 const std::vector<bool>& use_boundary_face = {});
+                                 const std::vector<bool>& use_boundary_face = {},
+                                 const std::vector<bool>& at_projection = {});
 
   // w: one primitive (or any) vector per cell; boundary_values: one per boundary face, in face order from
   // num_interior_faces(). out: one gradient per cell. OpenMP over cells.
