@@ -25,8 +25,8 @@ Bdf bdf_coefficients(bool second_order, double dt, double dt_prev) {
   return {(1.0 + 2.0 * r) / (1.0 + r), -(1.0 + r), r * r / (1.0 + r)};
 }
 
-constexpr int kStateVersion = 2;
-constexpr std::size_t kStateSize = 42;
+constexpr int kStateVersion = 3;
+constexpr std::size_t kStateSize = 65;
 
 }  // namespace
 
@@ -234,6 +234,15 @@ void FreeRoll::commit() {
   energy_.spring = spring(s.theta);
   energy_.time = t_ + dt_;
 
+  if (rate_ > 0.0 && s.rate <= 0.0) {  // a maximum of theta: one cycle since the previous maximum
+    if (have_cycle_mark_) {
+      cycle_start_ = cycle_mark_;
+      cycle_end_ = energy_;
+      ++cycles_;
+    }
+    cycle_mark_ = energy_;
+    have_cycle_mark_ = true;
+  }
   theta_prev_ = theta_;
   rate_prev_ = rate_;
   theta_ = s.theta;
@@ -268,7 +277,9 @@ std::vector<double> FreeRoll::state() const {
                           double(pending_), dt_, pending_moment_, double(corrections_), residual_prev_,
                           relaxation_prev_,
                           s.theta, s.rate, s.accel, s.friction_sign, double(s.stuck), double(s.impact), s.impact_loss};
-  for (const EnergyAccount* e : {&energy_, &energy0_})
+  out.push_back(double(cycles_));
+  out.push_back(double(have_cycle_mark_));
+  for (const EnergyAccount* e : {&energy_, &energy0_, &cycle_mark_, &cycle_start_, &cycle_end_})
     for (double v : {e->aero_work, e->external_work, e->friction_loss, e->impact_loss, e->kinetic, e->spring, e->time})
       out.push_back(v);
   assert(out.size() == kStateSize);
@@ -291,7 +302,9 @@ void FreeRoll::restore(const std::vector<double>& state) {
   Solution& s = pending_solution_;
   s.theta = next(); s.rate = next(); s.accel = next(); s.friction_sign = next();
   s.stuck = next() != 0.0; s.impact = next() != 0.0; s.impact_loss = next();
-  for (EnergyAccount* e : {&energy_, &energy0_}) {
+  cycles_ = static_cast<int>(next());
+  have_cycle_mark_ = next() != 0.0;
+  for (EnergyAccount* e : {&energy_, &energy0_, &cycle_mark_, &cycle_start_, &cycle_end_}) {
     e->aero_work = next(); e->external_work = next(); e->friction_loss = next(); e->impact_loss = next();
     e->kinetic = next(); e->spring = next(); e->time = next();
   }

@@ -207,13 +207,26 @@ TEST(FreeRoll, EnergyBalancePerCycleClosesToTheDiscretizationError) {
       marks.push_back(roll.energy());
     }
     double worst_balance = 0.0;
+    const auto mech = [&](double t) {
+      return 0.5 * o.inertia * o.rate(t) * o.rate(t) + 0.5 * o.stiffness * o.theta(t) * o.theta(t);
+    };
+    // The integrator's own cycle account (maximum to maximum of theta): the period to within a step, the
+    // friction loss of that interval against the exact one (3 %, as below), the balance as small.
+    ASSERT_GE(roll.completed_cycles(), 1);
+    {
+      const EnergyAccount c = roll.last_cycle();
+      const double t0 = roll.last_cycle_start_time(), t1 = t0 + c.time;
+      EXPECT_NEAR(c.time, period, 1.01 * dt);
+      EXPECT_NEAR(c.friction_loss, mech(t0) - mech(t1), 0.03 * (mech(t0) - mech(t1)));
+      EXPECT_LT(std::abs(roll.last_cycle_balance()), 0.02 * (mech(t0) - mech(t1)));
+      std::printf("%d steps/period, integrator's last cycle: period %.6f s (exact %.6f), friction %.6e (exact %.6e), "
+                  "balance %.3e J\n", steps_per_period, c.time, period, c.friction_loss, mech(t0) - mech(t1),
+                  roll.last_cycle_balance());
+    }
     for (int cycle = 0; cycle < 3; ++cycle) {
       const double t0 = cycle * period, t1 = t0 + period;
       const EnergyAccount d = marks[cycle + 1].minus(marks[cycle]);
       // Exact: aero work = -(spring energy change); friction loss = drop of kinetic + spring energy.
-      const auto mech = [&](double t) {
-        return 0.5 * o.inertia * o.rate(t) * o.rate(t) + 0.5 * o.stiffness * o.theta(t) * o.theta(t);
-      };
       const double exact_work = -0.5 * o.stiffness * (o.theta(t1) * o.theta(t1) - o.theta(t0) * o.theta(t0));
       const double exact_loss = mech(t0) - mech(t1);
       const double balance = marks[cycle + 1].balance_since(marks[cycle]);

@@ -48,7 +48,8 @@
 //   kinetic, spring  0.5 I omega^2, 0.5 k (theta - theta_s)^2 now (and at the start)
 // balance = (kinetic + spring) - (kinetic0 + spring0) - (aero_work + external_work - friction_loss -
 // impact_loss) is zero for the exact solution; the scheme closes it to its discretization error. Per-cycle
-// figures are differences of two accounts (EnergyAccount::minus).
+// figures are differences of two accounts (EnergyAccount::minus); the integrator also keeps them itself
+// from one maximum of theta to the next (the committed rate turning from > 0 to <= 0): last_cycle().
 
 #include <cstdint>
 #include <functional>
@@ -142,6 +143,13 @@ class FreeRoll {
   bool stuck() const { return stuck_; }      // the last committed step ended stuck by Coulomb friction
   const EnergyAccount& energy() const { return energy_; }  // over committed steps, from the start
   const EnergyAccount& initial_energy() const { return energy0_; }
+  // Cycles completed (maximum of theta to the next maximum) and the account over the last one: its
+  // aero_work, friction_loss ... over the cycle, kinetic/spring changes, time = the period (s). Zeros
+  // before the first completed cycle.
+  int completed_cycles() const { return cycles_; }
+  EnergyAccount last_cycle() const { return cycle_end_.minus(cycle_start_); }
+  double last_cycle_balance() const { return cycle_end_.balance_since(cycle_start_); }
+  double last_cycle_start_time() const { return cycle_start_.time; }  // s
   const FreeRollOptions& options() const { return options_; }
 
   std::vector<double> state() const;
@@ -181,6 +189,10 @@ class FreeRoll {
   double relaxation_prev_ = 1.0;
   Solution pending_solution_{};
   EnergyAccount energy_, energy0_;
+  int cycles_ = 0;
+  bool have_cycle_mark_ = false;             // a maximum of theta has been passed
+  EnergyAccount cycle_mark_;                 // the account at the last maximum
+  EnergyAccount cycle_start_, cycle_end_;    // the last completed cycle
 };
 
 }  // namespace wingrock::fullorder
