@@ -16,8 +16,8 @@
 // and the aero moment held at the value supplied for this solve (the flow's). Coulomb friction is treated
 // as the set-valued sign (maximal monotone): if the moment needed to hold omega^{n+1} = 0 is within +-M_c
 // the body sticks (theta^{n+1} = theta^n, omega^{n+1} = 0) — so it stays at rest exactly under any moment
-// below M_c — otherwise omega^{n+1} is the root with the friction opposing it (M_ext must not decrease the
-// step residual's monotonicity in omega: dM_ext/domega < I a0 / dt + c + k dt / a0). Near a turning point
+// below M_c — otherwise omega^{n+1} is the root with the friction opposing it (this assumes the step
+// residual increases with omega: dM_ext/domega < I a0 / dt + c + k dt / a0). Near a turning point
 // the scheme may hold the body for one step (a dwell of at most dt: phase error O(dt) per turning point,
 // the turning-point angle to O(dt^2)). Stops (angle limits): when
 // theta^{n+1} passes a limit it is set to the limit and omega^{n+1} = -e omega^{n+1} (restitution e in
@@ -29,6 +29,8 @@
 //                      step); the flow moves its grids to guess() and solves;
 //   correct(M^{n+1})   re-solves the step with the flow's moment; returns |change of theta^{n+1}|;
 //   loose coupling     one correct() per step, no flow re-solve (the flow's grid stays at the prediction);
+//                      second order, but explicit in the moment: for a moment -k theta - c_a theta' it is
+//                      stable only for w dt < 0.7635 (w^2 = k / I) and c_a dt / I < 0.4138;
 //   strong coupling    flow solve + correct() repeated until the change < subiteration_tolerance or
 //                      max_subiterations (subiteration_done() says when). The sub-iteration is a fixed
 //                      point M_in -> theta(M_in) -> flow -> M_out; plain (M_in <- M_out) it converges only
