@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <Eigen/LU>
+
 #include "wingrock/datasets/edit_distance.hpp"
 
 namespace wingrock::fullorder {
@@ -151,6 +153,11 @@ MotionTree::MotionTree(std::vector<MotionNodeSpec> specs) : specs_(std::move(spe
                         number(d[0]) + ", " + number(d[1]) + ", " + number(d[2]) + "))");
     for (double o : spec.axis_origin)
       if (!std::isfinite(o)) throw MotionError(spec.key + ".axis_origin: must be finite");
+    const Eigen::Matrix3d& r = spec.pose.rotation;
+    const double orthogonality = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (!(orthogonality <= 1e-10) || !(r.determinant() > 0.0) || !spec.pose.translation.allFinite())
+      throw MotionError(spec.key + ".pose: the static pose must be a proper rigid transform (orthonormal rotation "
+                        "with det +1, finite translation; |R^T R - I| = " + number(orthogonality) + ")");
     validate_law(spec);
   }
   order_.resize(n);

@@ -261,6 +261,13 @@ TEST(MotionTree, InputErrorsNameTheKey) {
   EXPECT_NE(error_of({axis}).find("motion.wing.axis_direction: the rotation axis needs a direction of non-zero"),
             std::string::npos);
 
+  MotionNodeSpec pose = node("wing", "", fixed);
+  pose.pose.rotation(0, 0) = 2.0;  // a scaling, not a rotation
+  EXPECT_NE(error_of({pose}).find("motion.wing.pose: the static pose must be a proper rigid transform"),
+            std::string::npos);
+  pose.pose.rotation = -Eigen::Matrix3d::Identity();  // a reflection
+  EXPECT_NE(error_of({pose}).find("motion.wing.pose:"), std::string::npos);
+
   MotionLaw fourier;
   fourier.kind = MotionLawKind::fourier;
   EXPECT_EQ(error_of({node("wing", "", fourier)}), "motion.wing.frequency: fourier needs frequency > 0 Hz (got 0)");
