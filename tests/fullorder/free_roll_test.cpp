@@ -165,6 +165,31 @@ TEST(FreeRoll, CoulombFrictionDecaysLinearlyAndSticks) {
   }
 }
 
+// The Coulomb oscillator with its spring supplied through the coupling (strong, Aitken) must follow the run
+// with the spring as an option (monolithic) through every turn and the sticking: reference the monolithic
+// run, tolerance 1e-12 rad (sub-iteration tolerance 1e-13 rad; measured 1e-14).
+TEST(FreeRoll, CoulombFrictionWithTheSpringThroughTheCouplingMatchesMonolithic) {
+  const double k = 4 * kPi * kPi;
+  FreeRollOptions monolithic_options;
+  monolithic_options.inertia = 1.0;
+  monolithic_options.spring_stiffness = k;
+  monolithic_options.coulomb_friction = 0.05 * k;
+  FreeRollOptions coupled_options = monolithic_options;
+  coupled_options.spring_stiffness = 0.0;
+  coupled_options.subiteration_tolerance = 1e-13;
+  FreeRoll monolithic(monolithic_options, {0.0, 0.53, 0.0, 0.0});
+  FreeRoll coupled(coupled_options, {0.0, 0.53, 0.0, -k * 0.53});
+  double worst = 0.0;
+  for (int n = 0; n < 4000; ++n) {
+    coupled_step(monolithic, 1e-3, [](double) { return 0.0; });
+    coupled_step(coupled, 1e-3, [&](double theta) { return -k * theta; });
+    worst = std::max(worst, std::abs(monolithic.committed().theta - coupled.committed().theta));
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_TRUE(coupled.stuck());
+  EXPECT_EQ(coupled.committed().rate, 0.0);
+}
+
 TEST(FreeRoll, AtRestUnderAMomentBelowCoulombFrictionAndBreakaway) {
   FreeRollOptions options;
   options.inertia = 0.05;          // kg m^2
