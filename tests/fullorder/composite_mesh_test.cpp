@@ -1,4 +1,4 @@
-// The composite mesh: components as contiguous cell/node/patch ranges with "component/patch" names, the
+// The composite mesh: components as contiguous cell/node/patch ranges with "component:patch" names, the
 // geometry of each component unchanged by the merge, rigid placement per component (centroids against the
 // transform applied directly, volumes invariant), and the errors for bad component names.
 #include <cmath>
@@ -44,14 +44,14 @@ TEST(CompositeMesh, RangesNamesAndGeometry) {
   EXPECT_EQ(m.num_cells(), bg.num_cells + in.num_cells);
   EXPECT_EQ(m.num_nodes(), 125 + 64);
   ASSERT_EQ(m.patches().size(), 6u);
-  EXPECT_EQ(m.patches()[0].name, "background/xmin");
-  EXPECT_EQ(m.patches()[3].name, "inner/xmin");
+  EXPECT_EQ(m.patches()[0].name, "background:xmin");
+  EXPECT_EQ(m.patches()[3].name, "inner:xmin");
   EXPECT_EQ(bg.first_patch, 0u);
   EXPECT_EQ(bg.num_patches, 3u);
   EXPECT_EQ(in.first_patch, 3u);
   EXPECT_EQ(in.num_patches, 3u);
   EXPECT_EQ(composite.patch_index("inner", "side"), 5u);
-  EXPECT_EQ(CompositeMesh::patch_name("wing", "wing"), "wing/wing");
+  EXPECT_EQ(CompositeMesh::patch_name("wing", "wing"), "wing:wing");
   EXPECT_EQ(composite.component_of_cell(63), 0u);
   EXPECT_EQ(composite.component_of_cell(64), 1u);
   EXPECT_EQ(composite.component_index("inner"), 1u);
@@ -110,8 +110,8 @@ TEST(CompositeMesh, BadNames) {
   }
   {
     auto parts = two_boxes();
-    parts[1].name = "in/ner";
-    expect_error(std::move(parts), "component name 'in/ner' contains the separator '/'");
+    parts[1].name = "in:ner";
+    expect_error(std::move(parts), "component name 'in:ner' contains the separator ':'");
   }
   const CompositeMesh composite(two_boxes());
   try {

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -16,6 +18,7 @@
 #include "wingrock/fullorder/background_mesh.hpp"
 #include "wingrock/fullorder/block_mesh.hpp"
 #include "wingrock/fullorder/delta_wing_mesh.hpp"
+#include "wingrock/fullorder/forces.hpp"
 #include "wingrock/fullorder/overset_assembly.hpp"
 
 namespace wingrock::fullorder {
@@ -46,7 +49,7 @@ TwoBoxes two_boxes(int n, BlockCellShape inner_shape, const Vec3& centre = {0.52
   t.composite = std::make_unique<CompositeMesh>(std::move(parts));
   t.composite->place_component(1, RigidTransform::from_translation(centre) *
                                       RigidTransform::rotation_about_axis({0, 0, 0}, {1.0, 2.0, 3.0}, 0.5));
-  t.boundaries = {{"background/farfield", BoundaryKind::farfield, {}}, {"inner/outer", BoundaryKind::overset, {}}};
+  t.boundaries = {{"background:farfield", BoundaryKind::farfield, {}}, {"inner:outer", BoundaryKind::overset, {}}};
   return t;
 }
 
@@ -225,9 +228,8 @@ TEST(OversetAssembly, LinearFieldsExact) {
 // Acceptance (issue 5): order >= 1.9 of the max receptor error of a smooth field on refined overlapping
 // grids. Levels n = 10, 20, 40 (hexahedra) and 8, 16, 32 (tetrahedral inner box), both components refined
 // together, the inner box rotated and shifted. The reference is the exact field at the receptor centres.
-TEST(OversetAssembly, SecondOrderInterpolation) {
-  for (BlockCellShape shape : {BlockCellShape::hexa, BlockCellShape::tetra}) {
-    const std::vector<int> levels = shape == BlockCellShape::hexa ? std::vector<int>{10, 20, 40} : std::vector<int>{8, 16, 32};
+void check_second_order(BlockCellShape shape, const std::vector<int>& levels) {
+  {
     std::vector<double> errors;
     for (int n : levels) {
       auto t = two_boxes(n, shape);
@@ -262,6 +264,9 @@ TEST(OversetAssembly, SecondOrderInterpolation) {
     EXPECT_GE(order, 1.9);  // acceptance: second order of the max receptor error
   }
 }
+
+TEST(OversetAssembly, SecondOrderInterpolationHexahedra) { check_second_order(BlockCellShape::hexa, {10, 20, 40}); }
+TEST(OversetAssembly, SecondOrderInterpolationTetrahedra) { check_second_order(BlockCellShape::tetra, {8, 16, 32}); }
 
 TEST(OversetAssembly, ComponentOutsideBackgroundIsAnError) {
   auto t = two_boxes(8, BlockCellShape::hexa, {0.95, 0.5, 0.5});
@@ -326,9 +331,9 @@ TEST(OversetAssembly, Delta80HoleCuttingAtRollAngles) {
   parts.push_back({"background", background_mesh(bg)});
   parts.push_back({"wing", delta_wing_mesh(spec)});
   CompositeMesh composite(std::move(parts));
-  std::vector<PatchBoundary> bcs{{"background/farfield", BoundaryKind::farfield, {}},
-                                 {"wing/wing", BoundaryKind::slip_wall, {}},
-                                 {"wing/farfield", BoundaryKind::overset, {}}};
+  std::vector<PatchBoundary> bcs{{"background:farfield", BoundaryKind::farfield, {}},
+                                 {"wing:wing", BoundaryKind::slip_wall, {}},
+                                 {"wing:farfield", BoundaryKind::overset, {}}};
   OversetAssembly assembly(composite, bcs);
   std::printf("meshes + trees: %.2f s, %d cells (wing %d)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), composite.mesh().num_cells(),
@@ -373,6 +378,123 @@ TEST(OversetAssembly, Delta80HoleCuttingAtRollAngles) {
     (void)wing;
   }
   EXPECT_GT(total_inside, 0);  // the explicit cut was exercised
+}
+
+
+// Study (disabled: tens of minutes): the same steady Euler case solved on one grid and overset. The
+// delta80 sharp wing (coarse lattice, 102 112 cells) at M = 0.2, alpha = 20 deg, Roe, first order then
+// second order, Newton-Krylov:
+//   single   the near-body lattice with the default far field (5 c upstream, 8 c downstream, 5 c around);
+//   overset  the same lattice with a small far field (1 c around, 4 c downstream; BoundaryKind::overset)
+//            inside a Cartesian background reaching the same far-field box (0.15 m cells around the near-body grid).
+// Run: OVERSET_STUDY_GRID=single|overset [OVERSET_STUDY_ITERATIONS=120] [OVERSET_STUDY_OUT=dir]
+//      build/tests/fullorder_overset_assembly_test --gtest_also_run_disabled_tests --gtest_filter=*EulerOverset*
+// Prints CL, CD, Cm (about x = 0.6 c) every 10 iterations and writes dir/<grid>.txt; the two runs are compared
+// in docs/verification/overset.md (acceptance: forces within 0.5 %).
+TEST(OversetAssembly, DISABLED_Delta80EulerOversetVsSingleGrid) {
+  const char* grid_env = std::getenv("OVERSET_STUDY_GRID");
+  const std::string grid = grid_env ? grid_env : "overset";
+  const char* it_env = std::getenv("OVERSET_STUDY_ITERATIONS");
+  const int iterations = it_env ? std::atoi(it_env) : 120;
+  const char* out_env = std::getenv("OVERSET_STUDY_OUT");
+  const std::filesystem::path out = out_env ? out_env : std::string(WINGROCK_BINARY_DIR) + "/overset_study";
+  std::filesystem::create_directories(out);
+  const auto t0 = std::chrono::steady_clock::now();
+  DeltaWingSpec spec = delta80_spec("sharp");
+  std::vector<ComponentMesh> parts;
+  std::vector<PatchBoundary> bcs;
+  if (grid == "single") {
+    parts.push_back({"wing", delta_wing_mesh(spec)});
+    bcs = {{"wing:wing", BoundaryKind::slip_wall, {}}, {"wing:farfield", BoundaryKind::farfield, {}}};
+  } else {
+    const double c = spec.root_chord;
+    BackgroundMeshSpec bg;
+    bg.lower = {-5.0 * c, -5.0 * c, -5.0 * c};
+    bg.upper = {9.0 * c, 5.0 * c, 5.0 * c};
+    bg.box_lower = {-1.15 * c, -1.15 * c, -1.15 * c};
+    bg.box_upper = {5.1 * c, 1.15 * c, 1.15 * c};
+    bg.box_spacing = 0.15;
+    bg.stretching = 1.3;
+    parts.push_back({"background", background_mesh(bg)});
+    spec.extent = {1.0, 4.0, 1.0, 1.0};
+    parts.push_back({"wing", delta_wing_mesh(spec)});
+    bcs = {{"background:farfield", BoundaryKind::farfield, {}}, {"wing:wing", BoundaryKind::slip_wall, {}},
+           {"wing:farfield", BoundaryKind::overset, {}}};
+  }
+  CompositeMesh composite(std::move(parts));
+  const Mesh& mesh = composite.mesh();
+  std::unique_ptr<OversetAssembly> assembly;
+  if (composite.num_components() > 1) {
+    assembly = std::make_unique<OversetAssembly>(composite, bcs);
+    assembly->assemble();
+    const auto& st = assembly->statistics();
+    std::printf("overset: field %d receptor %d hole %d orphan %d, min quality %.3f, assembly %.3f s\n", st.field_cells,
+                st.receptor_cells, st.hole_cells, st.orphan_cells, st.min_donor_quality, st.assembly_seconds);
+    ASSERT_EQ(st.orphan_cells, 0);
+    write_cgns_solution(out / "overset_roles.cgns", mesh, assembly->debug_fields(), {}, {}, "");
+  }
+  std::printf("%s: %d cells\n", grid.c_str(), mesh.num_cells());
+  const Gas gas;
+  const double alpha = 20.0 * std::numbers::pi / 180.0;
+  const double rho = 1.225, p = 101325.0, speed = 0.2 * std::sqrt(gas.gamma * p / rho);
+  const FlowVector w_inf{rho, speed * std::cos(alpha), 0.0, speed * std::sin(alpha), p};
+  std::vector<FlowVector> u(static_cast<std::size_t>(mesh.num_cells()), conservative_from_primitive(w_inf, gas.gamma));
+  ForceReference ref;
+  ref.area = spec.planform_area();
+  ref.span = spec.span;
+  ref.chord = spec.root_chord;
+  ref.moment_center = {0.6 * spec.root_chord, 0.0, 0.0};
+  ref.alpha = alpha;
+  const std::vector<std::size_t> wall{composite.patch_index("wing", "wing")};
+  ForceReport forces;
+  double conservation = 0.0;
+  std::ofstream log(out / (grid + ".txt"));
+  for (int stage = 0; stage < 2; ++stage) {
+    SpatialOptions options;
+    options.order = stage == 0 ? 1 : 2;
+    FlowResidual residual(mesh, gas, w_inf, bcs, options);
+    PseudoTimeOptions pto;
+    pto.cfl_start = stage == 0 ? 2.0 : 20.0;
+    pto.cfl_max = stage == 0 ? 200.0 : 2000.0;
+    pto.cfl_growth = 1.3;
+    pto.max_iterations = stage == 0 ? 30 : iterations;
+    pto.residual_drop_orders = stage == 0 ? 3.0 : 6.0;
+    pto.gmres_restart = 25;
+    pto.gmres_max_iterations = 25;
+    PseudoTimeSolver solver(residual, pto);
+    if (assembly) solver.set_constraint(assembly->constraint());
+    std::vector<FlowVector> r(u.size());
+    const PseudoTimeResult result = solver.solve(u, [&](const IterationReport& rep) {
+      if (rep.iteration % 10 == 0) {
+        residual.evaluate(u, r);
+        forces = integrate_forces(residual, wall, ref);
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        char line[256];
+        std::snprintf(line, sizeof line, "order %d it %4d res %.3e drop %.2f cfl %.3g CL %.5f CD %.5f Cm %.5f %.0f s\n",
+                      stage + 1, rep.iteration, rep.residual, rep.drop_orders, rep.cfl, forces.CL, forces.CD, forces.Cm,
+                      elapsed);
+        std::printf("%s", line);
+        std::fflush(stdout);
+        log << line;
+        log.flush();
+      }
+      return true;
+    });
+    residual.evaluate(u, r);
+    forces = integrate_forces(residual, wall, ref);
+    if (assembly) conservation = overset_conservation_error(residual, r, assembly->roles(), ref.area).mass();
+    char line[256];
+    std::snprintf(line, sizeof line, "stage %d: %d iterations, drop %.2f (%s)\n", stage + 1, result.iterations,
+                  result.drop_orders, result.stop_reason.c_str());
+    std::printf("%s", line);
+    log << line;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  char line[512];
+  std::snprintf(line, sizeof line, "%s final: cells %d CL %.5f CD %.5f Cm %.5f Cl %.3e mass conservation error %.3e wall %.0f s\n",
+                grid.c_str(), mesh.num_cells(), forces.CL, forces.CD, forces.Cm, forces.Cl, conservation, seconds);
+  std::printf("%s", line);
+  log << line;
 }
 
 }  // namespace

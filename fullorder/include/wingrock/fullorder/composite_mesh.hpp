@@ -8,8 +8,9 @@
 //   patches [first_patch, first_patch + num_patches) of mesh().patches(),
 // with cells and nodes in the component's own order (global = first + local). No face joins two
 // components: every face of the composite belongs to one component.
-// Patch names: "<component>/<patch>" (separator '/', component_patch_separator), e.g. "wing/wing",
-// "wing/farfield", "background/farfield". Component names are non-empty and contain no '/'.
+// Patch names: "<component>:<patch>" (separator ':', component_patch_separator), e.g. "wing:wing",
+// "wing:farfield", "background:farfield" (':' because CGNS node names and OpenFOAM words may not hold
+// '/'). Component names are non-empty and contain no ':'.
 //
 // Motion: the nodes given at construction are each component's reference positions (its own frame). A
 // component is placed by a rigid transform reference -> current (background frame), e.g. from the motion
@@ -28,7 +29,7 @@
 
 namespace wingrock::fullorder {
 
-inline constexpr char component_patch_separator = '/';
+inline constexpr char component_patch_separator = ':';
 
 struct MeshComponent {
   std::string name;
@@ -39,13 +40,13 @@ struct MeshComponent {
 };
 
 struct ComponentMesh {
-  std::string name;  // non-empty, no '/', unique
+  std::string name;  // non-empty, no ':', unique
   Mesh mesh;         // in the component's reference frame
 };
 
 class CompositeMesh {
  public:
-  // Throws MeshError naming the component for an empty, duplicate or '/'-containing name or an empty mesh.
+  // Throws MeshError naming the component for an empty, duplicate or ':'-containing name or an empty mesh.
   explicit CompositeMesh(std::vector<ComponentMesh> components);
 
   // The merged mesh at the current placement. Its address is stable for the lifetime of the composite
