@@ -4,7 +4,7 @@ list(FILTER app_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(wingrock_cli STATIC ${app_sources})
 target_include_directories(wingrock_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wingrock_cli PUBLIC wingrock::rom wingrock::dynamics wingrock::datasets wingrock::identification
-  wingrock::fullorder CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus)
+  wingrock::fullorder CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus MPI::MPI_CXX)
 target_compile_definitions(wingrock_cli PUBLIC
   WINGROCK_VERSION="${PROJECT_VERSION}"
   WINGROCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -25,6 +25,8 @@ wingrock_require(CGNS libcgns-dev)
 # Cell partitions for OpenMP now and MPI domain decomposition later (fullorder/cell_partition.hpp).
 wingrock_require(METIS libmetis-dev)
 wingrock_require(OpenMP "libgomp1 (part of g++)")
+# Campaigns spread whole cases over MPI ranks (mpirun, or srun on a cluster).
+wingrock_require(MPI "libopenmpi-dev openmpi-bin" COMPONENTS CXX)
 if(WINGROCK_BUILD_TESTS)
   wingrock_require(GTest libgtest-dev)
 endif()

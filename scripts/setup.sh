@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libsundials-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libceres-dev libnlopt-dev libnlopt-cxx-dev libcgns-dev cgns-convert libnanoflann-dev libmetis-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
   auto-07p gfortran
 )

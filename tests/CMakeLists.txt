@@ -24,3 +24,5 @@ wingrock_module_tests(identification wingrock::identification)
 wingrock_module_tests(fullorder wingrock::fullorder)
 wingrock_module_tests(apps wingrock_cli)
 wingrock_module_tests(auto wingrock_cli)
+# The campaign tests start the program itself (kill -9, mpirun).
+add_dependencies(apps_campaign_command_test wingrock)

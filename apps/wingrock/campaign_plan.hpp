@@ -1,0 +1,48 @@
+#pragma once
+// A campaign file (docs/commands/campaign.md) and its expansion into cases.
+//
+// A campaign is one base case (a `wingrock solve` case file: mesh family, flow, numerics) and named sets
+// of cases, each set a product of value lists. Expansion is deterministic: every case gets a name built
+// from its values and set ("static_a20_p-5"), and the text of a complete case file (the base case with
+// the set's values written into it), so any case can be rerun alone with `wingrock solve` and gives the
+// same result. Set kinds:
+//   static   theta_deg x phi_deg: a steady solve of the wing at sting pitch theta rolled by phi, posed
+//            through the free stream (docs/conventions.md: tan alpha = tan theta cos phi,
+//            sin beta = sin theta sin phi) — exact for a rolled rigid wing in a uniform stream.
+// (forced, rotary and free sets follow with the unsteady solver.)
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "wingrock/option_table.hpp"
+
+namespace wingrock::cli {
+
+const OptionTable& campaign_options();
+std::string campaign_file_reference();  // the Markdown reference of the campaign file
+
+struct CampaignCase {
+  std::string name;       // unique; letters, digits, '_', '-', '.'
+  std::string set;        // the [set.<name>] it came from
+  std::string kind;       // "static", ...
+  double theta = 0.0;     // rad, sting pitch
+  double phi = 0.0;       // rad, roll angle (static)
+  std::string case_toml;  // the complete case file
+  double cost = 1.0;      // relative cost estimate (largest first)
+};
+
+struct CampaignPlan {
+  std::filesystem::path file;       // the campaign file
+  std::filesystem::path directory;  // output folder (campaign.directory, relative to the file)
+  std::string description;
+  std::filesystem::path base_case;  // resolved path
+  std::string resolved_toml;        // the resolved campaign file
+  std::vector<CampaignCase> cases;  // in expansion order (sets in file order, values in list order)
+};
+
+// Loads, checks and expands a campaign file. Throws UsageError naming the file, line and key (unknown
+// keys, empty value lists, a base case that does not load, duplicate case names).
+CampaignPlan load_campaign(const std::filesystem::path& file);
+
+}  // namespace wingrock::cli

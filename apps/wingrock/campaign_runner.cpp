@@ -1,0 +1,263 @@
+#include "wingrock/campaign_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "wingrock/output_files.hpp"
+#include "wingrock/solve_case.hpp"
+#include "wingrock/solve_command.hpp"
+
+namespace wingrock::cli {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+class CampaignInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+datasets::Column column(std::string name, std::vector<double> values, std::string unit) {
+  return datasets::Column{std::move(name), std::move(values), std::move(unit)};
+}
+
+// A stream that discards what the solver would print in a campaign.
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c; }
+};
+
+}  // namespace
+
+CaseRunner solve_case_runner(const CommandContext& context) {
+  return [&context](const CampaignCase& c, const fs::path& case_dir, bool resume) {
+    static NullBuffer null_buffer;
+    static std::ostream null_stream(&null_buffer);
+    SolveSettings s;
+    s.case_file = (case_dir / "case.toml").string();
+    s.out = (case_dir / "solve").string();
+    s.resume = resume;
+    const CommandContext quiet{null_stream, null_stream, true, context.command_line};
+    const int code = run_solve(s, quiet);
+    const fs::path summary_path = case_dir / "solve" / "summary.json";
+    json summary;
+    if (fs::exists(summary_path)) summary = json::parse(read_text(summary_path), nullptr, false);
+    if (summary.is_object() && summary.value("stop_reason", "") == "interrupted")
+      throw CampaignInterrupted("case " + c.name + " interrupted (its checkpoint is kept; rerun to resume)");
+    if (code != 0 || !summary.is_object())
+      throw std::runtime_error("the solve exited with code " + std::to_string(code) +
+                               (summary.is_object() ? " (" + summary.value("stop_reason", std::string("?")) + ")" : ""));
+    const SolveCase sc = load_solve_case(s.case_file);
+    datasets::Record r;
+    r.name = c.name;
+    r.kind = datasets::RecordKind::static_points;
+    r.conditions.alpha = c.theta;
+    r.conditions.speed = sc.free_stream.speed;
+    r.conditions.density = sc.free_stream.density;
+    r.conditions.mach = sc.free_stream.mach;
+    if (sc.free_stream.reynolds > 0.0) r.conditions.reynolds = sc.free_stream.reynolds;
+    r.conditions.span = sc.reference.span;
+    r.conditions.area = sc.reference.area;
+    r.conditions.chord = sc.reference.chord;
+    const json& k = summary["coefficients"];
+    r.columns = {column("phi", {c.phi}, "rad"),
+                 column("Cl", {k.at("Cl").get<double>()}, "1"),
+                 column("CL", {k.at("CL").get<double>()}, "1"),
+                 column("CD", {k.at("CD").get<double>()}, "1"),
+                 column("CY", {k.at("CY").get<double>()}, "1"),
+                 column("Cm", {k.at("Cm").get<double>()}, "1"),
+                 column("Cn", {k.at("Cn").get<double>()}, "1"),
+                 column("alpha_flow", {sc.free_stream.alpha}, "rad"),
+                 column("beta_flow", {sc.free_stream.beta}, "rad"),
+                 column("residual_drop_orders", {summary.value("residual_drop_orders", 0.0)}, "1"),
+                 column("converged", {summary.value("converged", false) ? 1.0 : 0.0}, "1")};
+    r.provenance.source = "fullorder";
+    r.provenance.solver_version = std::string("wingrock ") + WINGROCK_VERSION;
+    r.provenance.case_toml = summary.value("case", std::string());
+    return std::vector<datasets::Record>{std::move(r)};
+  };
+}
+
+bool case_complete(const CampaignCase& c, const fs::path& case_dir) {
+  if (!fs::exists(case_dir / "record.h5") || !fs::exists(case_dir / "case.toml")) return false;
+  if (read_text(case_dir / "case.toml") != c.case_toml) return false;
+  try {
+    const datasets::Campaign done = datasets::read_campaign(case_dir / "record.h5");
+    return !done.records.empty();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+namespace {
+
+// Prepares the folder of a case that is not complete; returns whether the solver can resume.
+bool prepare_case(const CampaignCase& c, const fs::path& case_dir) {
+  const fs::path planned = case_dir / "case.toml";
+  if (fs::exists(planned) && read_text(planned) != c.case_toml) fs::remove_all(case_dir);  // the plan changed
+  fs::create_directories(case_dir);
+  fs::remove(case_dir / "record.h5");
+  if (!fs::exists(planned)) write_text_atomically(planned, c.case_toml);
+  return fs::exists(case_dir / "solve" / "checkpoint.h5");
+}
+
+int count_complete(const CampaignPlan& plan, const fs::path& dir) {
+  int n = 0;
+  for (const CampaignCase& c : plan.cases) n += fs::exists(dir / "cases" / c.name / "record.h5") ? 1 : 0;
+  return n;
+}
+
+std::string format_seconds(double s) {
+  char b[64];
+  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
+  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  return b;
+}
+
+}  // namespace
+
+std::size_t write_campaign_store(const CampaignPlan& plan, const fs::path& dir) {
+  datasets::Campaign store;
+  store.description = plan.description;
+  store.created_by = std::string("wingrock ") + WINGROCK_VERSION + " campaign";
+  store.source = "fullorder";
+  store.manifest_toml = plan.resolved_toml;
+  // Static points of one set and pitch angle become one phi sweep.
+  std::map<std::string, std::vector<datasets::Record>> sweeps;
+  for (const CampaignCase& c : plan.cases) {
+    const fs::path record_file = dir / "cases" / c.name / "record.h5";
+    if (!fs::exists(record_file)) continue;
+    datasets::Campaign one = datasets::read_campaign(record_file);
+    for (datasets::Record& r : one.records) {
+      if (c.kind == "static") {
+        char theta[32];
+        std::snprintf(theta, sizeof theta, "%.6g", c.theta * 180.0 / 3.14159265358979323846);
+        sweeps["static_" + c.set + "_a" + theta].push_back(std::move(r));
+      } else {
+        store.records.push_back(std::move(r));
+      }
+    }
+  }
+  for (auto& [name, points] : sweeps) {
+    std::sort(points.begin(), points.end(),
+              [](const datasets::Record& a, const datasets::Record& b) { return a.column("phi")[0] < b.column("phi")[0]; });
+    datasets::Record sweep = points.front();
+    sweep.name = name;
+    for (auto& col : sweep.columns) col.values.clear();
+    for (const datasets::Record& p : points)
+      for (std::size_t k = 0; k < sweep.columns.size(); ++k)
+        sweep.columns[k].values.push_back(p.column(sweep.columns[k].name)[0]);
+    sweep.provenance.case_toml = points.front().provenance.case_toml +
+                                 "\n# The other points of this sweep differ only in flow.alpha_deg and flow.beta_deg "
+                                 "(the rolled wing); their cases are in the campaign folder.\n";
+    store.records.push_back(std::move(sweep));
+  }
+  std::sort(store.records.begin(), store.records.end(),
+            [](const datasets::Record& a, const datasets::Record& b) { return a.name < b.name; });
+  datasets::write_campaign(dir / "campaign.h5", store);
+  return store.records.size();
+}
+
+CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, const CaseRunner& runner, MpiSession& mpi,
+                                const CommandContext& context) {
+  CampaignRunSummary summary;
+  summary.cases = static_cast<int>(plan.cases.size());
+  if (mpi.rank() == 0) {
+    fs::create_directories(dir / "cases");
+    write_text_atomically(dir / "campaign.toml", plan.resolved_toml);
+  }
+  mpi.barrier();
+
+  // Costliest first; ties in plan order, so every rank sees the same list.
+  std::vector<std::size_t> order(plan.cases.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return plan.cases[a].cost > plan.cases[b].cost; });
+
+  int skipped = 0, ran = 0, failed = 0;
+  std::vector<std::string> failures;
+  const auto start = std::chrono::steady_clock::now();
+  bool interrupted = false;
+  std::string interruption;
+  for (std::int64_t i = mpi.next_index(); i < static_cast<std::int64_t>(order.size()); i = mpi.next_index()) {
+    const CampaignCase& c = plan.cases[order[static_cast<std::size_t>(i)]];
+    const fs::path case_dir = dir / "cases" / c.name;
+    if (case_complete(c, case_dir)) {
+      ++skipped;
+      continue;
+    }
+    if (fs::exists(case_dir / "failed.txt") && fs::exists(case_dir / "case.toml") &&
+        read_text(case_dir / "case.toml") == c.case_toml) {
+      ++failed;
+      failures.push_back(c.name + ": " + read_text(case_dir / "failed.txt") + " (earlier run; remove failed.txt to retry)");
+      continue;
+    }
+    const bool resume = prepare_case(c, case_dir);
+    if (!context.quiet)
+      context.err << "campaign: " << (resume ? "resuming " : "starting ") << c.name
+                  << (mpi.size() > 1 ? " on rank " + std::to_string(mpi.rank()) : std::string()) << "\n";
+    const auto case_start = std::chrono::steady_clock::now();
+    try {
+      std::vector<datasets::Record> records = runner(c, case_dir, resume);
+      datasets::Campaign one;
+      one.created_by = std::string("wingrock ") + WINGROCK_VERSION + " campaign";
+      one.source = "fullorder";
+      one.records = std::move(records);
+      datasets::write_campaign(case_dir / "record.h5", one);
+      ++ran;
+    } catch (const CampaignInterrupted& e) {
+      interrupted = true;
+      interruption = e.what();
+      break;
+    } catch (const std::exception& e) {
+      write_text_atomically(case_dir / "failed.txt", e.what());
+      ++failed;
+      failures.push_back(c.name + ": " + e.what());
+      if (!context.quiet) context.err << "campaign: case " << c.name << " FAILED: " << e.what() << "\n";
+      continue;
+    }
+    if (!context.quiet) {
+      const double case_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - case_start).count();
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const int done = count_complete(plan, dir);
+      const int left = summary.cases - done;
+      const double per_case = ran > 0 ? elapsed / ran : 0.0;
+      context.err << "campaign: " << c.name << " done in " << format_seconds(case_s) << "; " << done << "/"
+                  << summary.cases << " complete, " << left << " left"
+                  << (left > 0 && ran > 0 ? ", about " + format_seconds(per_case * left / std::max(1, mpi.size())) + " to go"
+                                          : std::string())
+                  << "\n";
+    }
+    if (mpi.rank() == 0) write_campaign_store(plan, dir);
+  }
+  if (interrupted) {
+    // The other ranks finish their current case; this rank stops taking new ones. The store stays valid.
+    throw std::runtime_error(interruption);
+  }
+  mpi.barrier();
+  summary.completed_before = static_cast<int>(mpi.sum(skipped));
+  summary.ran = static_cast<int>(mpi.sum(ran));
+  summary.failed = static_cast<int>(mpi.sum(failed));
+  summary.failures = failures;
+  if (mpi.rank() == 0) write_campaign_store(plan, dir);
+  return summary;
+}
+
+}  // namespace wingrock::cli

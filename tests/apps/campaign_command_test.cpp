@@ -1,0 +1,199 @@
+// wingrock campaign: expansion of a campaign file (names, the rolled wing posed through the free stream by
+// the rig's exact formulas), bad campaign files (FILE:LINE and the key), completion and skipping, kill -9 at
+// several moments followed by a rerun (the store equals an uninterrupted run's, bit for bit), and
+// `mpirun -np 2` giving the same store as a serial run. The cases are small Euler channel solves (seconds);
+// the reference of the crash and MPI checks is the serial uninterrupted run of the same campaign.
+
+#include "wingrock/campaign_command.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+
+#include "cli_test_support.hpp"
+#include "wingrock/campaign_plan.hpp"
+#include "wingrock/datasets/campaign.hpp"
+#include "wingrock/solve_case.hpp"
+
+using namespace wingrock::cli;
+using namespace wingrock::cli::testing;
+namespace fs = std::filesystem;
+namespace ds = wingrock::datasets;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+const char* kBase = R"([mesh]
+generator = "channel"
+cells = [12, 1, 4]
+
+[flow]
+mach = 0.5
+
+[solver]
+max_iterations = 80
+cfl_start = 10.0
+
+[output]
+checkpoint_interval = 5
+cgns = false
+)";
+
+std::string campaign_text(const std::string& directory = "out") {
+  return "[campaign]\ndescription = \"channel trial\"\nbase_case = \"base.toml\"\ndirectory = \"" + directory +
+         "\"\n\n[set.sweep]\nkind = \"static\"\ntheta_deg = [0.0, 4.0]\nphi_deg = [0.0, 30.0]\n";
+}
+
+// Every record: name, kind, conditions and columns equal, bit for bit.
+void expect_same_store(const fs::path& a, const fs::path& b) {
+  const ds::Campaign x = ds::read_campaign(a), y = ds::read_campaign(b);
+  ASSERT_EQ(x.records.size(), y.records.size());
+  for (std::size_t i = 0; i < x.records.size(); ++i) {
+    const ds::Record &r = x.records[i], &s = y.records[i];
+    EXPECT_EQ(r.name, s.name);
+    EXPECT_EQ(r.kind, s.kind);
+    EXPECT_EQ(r.conditions.alpha, s.conditions.alpha);
+    ASSERT_EQ(r.columns.size(), s.columns.size()) << r.name;
+    for (std::size_t k = 0; k < r.columns.size(); ++k) {
+      EXPECT_EQ(r.columns[k].name, s.columns[k].name);
+      EXPECT_EQ(r.columns[k].values, s.columns[k].values) << r.name << " column " << r.columns[k].name;
+    }
+    EXPECT_EQ(r.provenance.case_toml, s.provenance.case_toml) << r.name;
+  }
+}
+
+// Runs the wingrock program in `cwd` with `args`; returns the child's pid (not waited for).
+pid_t spawn(const fs::path& cwd, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(cwd.c_str()) != 0) _exit(126);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+TEST(CampaignPlan, ExpandsSetsIntoNamedCasesWithTheRolledWingPosedExactly) {
+  TempDir dir("campaign_plan");
+  dir.write("base.toml", kBase);
+  const CampaignPlan plan = load_campaign(dir.write("c.toml", campaign_text()));
+  ASSERT_EQ(plan.cases.size(), 4u);
+  EXPECT_EQ(plan.cases[0].name, "static_sweep_a0_p0");
+  EXPECT_EQ(plan.cases[3].name, "static_sweep_a4_p30");
+  // docs/conventions.md: tan alpha = tan theta cos phi, sin beta = sin theta sin phi (exact, 1e-12 deg).
+  const SolveCase c = load_solve_case_text(plan.cases[3].case_toml, "case", dir.path());
+  EXPECT_NEAR(std::tan(c.free_stream.alpha), std::tan(4.0 * kDeg) * std::cos(30.0 * kDeg), 1e-14);
+  EXPECT_NEAR(std::sin(c.free_stream.beta), std::sin(4.0 * kDeg) * std::sin(30.0 * kDeg), 1e-14);
+  // The rest of the base case is kept.
+  EXPECT_NEAR(c.free_stream.mach, 0.5, 1e-15);
+}
+
+TEST(CampaignPlan, BadFilesNameTheKey) {
+  TempDir dir("campaign_bad");
+  dir.write("base.toml", kBase);
+  auto error_of = [&](const std::string& text) {
+    const RunResult r = run({"campaign", dir.write("c.toml", text)});
+    EXPECT_EQ(r.code, 2) << r.err;
+    return r.err;
+  };
+  const std::string typo = error_of(campaign_text() + "phi_dge = [1.0]\n");
+  EXPECT_NE(typo.find("c.toml:10"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("did you mean 'set.sweep.phi_deg'"), std::string::npos) << typo;
+  const std::string missing = error_of("[campaign]\nbase_case = \"nothere.toml\"\n[set.s]\nkind = \"static\"\ntheta_deg = [1.0]\nphi_deg = [0.0]\n");
+  EXPECT_NE(missing.find("campaign.base_case"), std::string::npos) << missing;
+  const std::string empty = error_of("[campaign]\nbase_case = \"base.toml\"\n[set.s]\nkind = \"static\"\ntheta_deg = []\nphi_deg = [0.0]\n");
+  EXPECT_NE(empty.find("set.s.theta_deg"), std::string::npos) << empty;
+  const std::string twice = error_of("[campaign]\nbase_case = \"base.toml\"\n[set.s]\nkind = \"static\"\ntheta_deg = [1.0]\nphi_deg = [2.0, 2.0]\n");
+  EXPECT_NE(twice.find("listed twice"), std::string::npos) << twice;
+  const std::string kind = error_of("[campaign]\nbase_case = \"base.toml\"\n[set.s]\nkind = \"statik\"\ntheta_deg = [1.0]\nphi_deg = [2.0]\n");
+  EXPECT_NE(kind.find("set.s.kind"), std::string::npos) << kind;
+}
+
+TEST(CampaignCommand, RunsSkipsCompleteCasesAndJoinsStaticSweeps) {
+  TempDir dir("campaign_run");
+  dir.write("base.toml", kBase);
+  const std::string file = dir.write("c.toml", campaign_text());
+  const RunResult first = run({"--quiet", "campaign", file, "--json", dir / "first.json"});
+  ASSERT_EQ(first.code, 0) << first.err;
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "first.json"));
+  EXPECT_EQ(j["ran"], 4);
+  const ds::Campaign store = ds::read_campaign(dir.path() / "out" / "campaign.h5");
+  ASSERT_EQ(store.records.size(), 2u);  // one phi sweep per theta
+  EXPECT_EQ(store.records[0].name, "static_sweep_a0");
+  EXPECT_EQ(store.records[1].column("phi"), (std::vector<double>{0.0, 30.0 * kDeg}));
+  EXPECT_NEAR(store.records[1].conditions.alpha, 4.0 * kDeg, 1e-15);
+  // Each point is the steady solve of its own case file: the same numbers as `wingrock solve` on it.
+  const RunResult alone = run({"--quiet", "solve", (dir.path() / "out/cases/static_sweep_a4_p30/case.toml").string(),
+                               "--out", dir / "alone", "--json", dir / "alone.json"});
+  ASSERT_EQ(alone.code, 0) << alone.err;
+  const auto a = nlohmann::json::parse(std::ifstream(dir / "alone.json"));
+  EXPECT_EQ(store.records[1].column("Cl")[1], a["coefficients"]["Cl"].get<double>());
+  EXPECT_EQ(store.records[1].column("CL")[1], a["coefficients"]["CL"].get<double>());
+  // A rerun finds every case complete.
+  const RunResult again = run({"--quiet", "campaign", file, "--json", dir / "again.json"});
+  ASSERT_EQ(again.code, 0) << again.err;
+  const auto k = nlohmann::json::parse(std::ifstream(dir / "again.json"));
+  EXPECT_EQ(k["ran"], 0);
+  EXPECT_EQ(k["already_complete"], 4);
+}
+
+TEST(CampaignCommand, KillNineAtAnyMomentThenRerunGivesTheUninterruptedStore) {
+  TempDir dir("campaign_kill");
+  for (const char* sub : {"reference", "killed"}) {
+    fs::create_directories(dir.path() / sub);
+    std::ofstream(dir.path() / sub / "base.toml") << kBase;
+    std::ofstream(dir.path() / sub / "c.toml") << campaign_text();
+  }
+  ASSERT_EQ(wait_exit(spawn(dir.path() / "reference", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
+  // Kill at growing delays (inside the first case, between cases, late), each time rerunning the rest
+  // partially, then finish: the store must equal the reference and read back at every stage.
+  for (int delay_ms : {150, 600, 1500, 3000}) {
+    const pid_t pid = spawn(dir.path() / "killed", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"});
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGKILL);
+    wait_exit(pid);
+    const fs::path store = dir.path() / "killed" / "out" / "campaign.h5";
+    if (fs::exists(store)) EXPECT_NO_THROW(ds::read_campaign(store)) << "after kill at " << delay_ms << " ms";
+  }
+  ASSERT_EQ(wait_exit(spawn(dir.path() / "killed", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
+  expect_same_store(dir.path() / "reference" / "out" / "campaign.h5", dir.path() / "killed" / "out" / "campaign.h5");
+}
+
+TEST(CampaignCommand, MpirunWithTwoRanksGivesTheSerialStore) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed (openmpi-bin)";
+  TempDir dir("campaign_mpi");
+  for (const char* sub : {"serial", "mpi"}) {
+    fs::create_directories(dir.path() / sub);
+    std::ofstream(dir.path() / sub / "base.toml") << kBase;
+    std::ofstream(dir.path() / sub / "c.toml") << campaign_text();
+  }
+  ASSERT_EQ(wait_exit(spawn(dir.path() / "serial", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
+  // Open MPI refuses root without these; --oversubscribe: CI machines may report fewer slots than 2.
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  ASSERT_EQ(wait_exit(spawn(dir.path() / "mpi", {"mpirun", "--oversubscribe", "-np", "2", WINGROCK_EXECUTABLE,
+                                                 "--quiet", "campaign", "c.toml", "--json", "mpi.json"})),
+            0);
+  const auto j = nlohmann::json::parse(std::ifstream(dir.path() / "mpi" / "mpi.json"));
+  EXPECT_EQ(j["ranks"], 2);
+  EXPECT_EQ(j["ran"], 4);
+  expect_same_store(dir.path() / "serial" / "out" / "campaign.h5", dir.path() / "mpi" / "out" / "campaign.h5");
+}
