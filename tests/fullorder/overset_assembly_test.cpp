@@ -281,6 +281,55 @@ TEST(OversetAssembly, ComponentOutsideBackgroundIsAnError) {
   }
 }
 
+// Orphans: inner box 'a' may take donors only from inner box 'b', which is barely larger, so a's outer
+// fringe lies in b's own outer fringe (forced receptors, not valid donors). Those receptors are orphans:
+// counted, located (cell, component, centre), given the nearest field cell of 'b', never silent; with
+// orphan_rule = "error" the assembly throws naming the component and cell.
+TEST(OversetAssembly, OrphansCountedLocatedAndHandled) {
+  std::vector<ComponentMesh> parts;
+  parts.push_back({"background", box(12, {0, 0, 0}, {1, 1, 1}, BlockCellShape::hexa, "farfield")});
+  parts.push_back({"a", box(16, {0.32, 0.32, 0.32}, {0.68, 0.68, 0.68}, BlockCellShape::hexa, "outer")});
+  parts.push_back({"b", box(16, {0.31, 0.31, 0.31}, {0.69, 0.69, 0.69}, BlockCellShape::hexa, "outer")});
+  CompositeMesh composite(std::move(parts));
+  const std::vector<PatchBoundary> bcs{{"background:farfield", BoundaryKind::farfield, {}},
+                                       {"a:outer", BoundaryKind::overset, {}},
+                                       {"b:outer", BoundaryKind::overset, {}}};
+  OversetOptions options;
+  options.donor_rules = {{"a", {"b"}}, {"b", {"background"}}};
+  OversetAssembly assembly(composite, bcs, options);
+  assembly.assemble();
+  const auto& s = assembly.statistics();
+  std::printf("orphans %d (receptors %d)\n", s.orphan_cells, s.receptor_cells);
+  ASSERT_GT(s.orphan_cells, 0);
+  ASSERT_EQ(s.orphans.size(), static_cast<std::size_t>(s.orphan_cells));
+  const auto roles = assembly.roles();
+  const auto& st = assembly.stencils();
+  for (const OrphanLocation& o : s.orphans) {
+    EXPECT_EQ(o.component, "a");
+    EXPECT_EQ(roles[static_cast<std::size_t>(o.cell)], CellRole::orphan);
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(o.centroid[d], composite.mesh().cell_centroids()[static_cast<std::size_t>(o.cell)][d]);
+  }
+  for (std::size_t k = 0; k < st.receptors.size(); ++k) {
+    if (roles[static_cast<std::size_t>(st.receptors[k])] != CellRole::orphan) continue;
+    ASSERT_EQ(st.offsets[k + 1] - st.offsets[k], 1);  // the nearest valid donor alone
+    const Index d = st.donor_cells[static_cast<std::size_t>(st.offsets[k])];
+    EXPECT_EQ(composite.component_of_cell(d), 2u);
+    EXPECT_EQ(roles[static_cast<std::size_t>(d)], CellRole::field);
+  }
+  // Orphans are fixed cells of the constraint and appear in the debug role field as 3.
+  const CellConstraint c = assembly.constraint();
+  EXPECT_EQ(c.fixed[static_cast<std::size_t>(s.orphans[0].cell)], 1);
+  EXPECT_EQ(assembly.debug_fields()[0].values[static_cast<std::size_t>(s.orphans[0].cell)], 3.0);
+  options.orphan_rule = "error";
+  OversetAssembly strict(composite, bcs, options);
+  try {
+    strict.assemble();
+    ADD_FAILURE() << "no error";
+  } catch (const OversetError& e) {
+    EXPECT_NE(std::string(e.what()).find("orphan receptor: component 'a' cell "), std::string::npos) << e.what();
+  }
+}
+
 TEST(OversetAssembly, FreeStreamConservationErrorIsZero) {
   auto t = two_boxes(8, BlockCellShape::hexa);
   OversetAssembly assembly(*t.composite, t.boundaries);
@@ -383,11 +432,11 @@ TEST(OversetAssembly, Delta80HoleCuttingAtRollAngles) {
 
 // Study (disabled: tens of minutes): the same steady Euler case solved on one grid and overset. The
 // delta80 sharp wing (coarse lattice, 102 112 cells) at M = 0.2, alpha = 20 deg, Roe, first order then
-// second order, Newton-Krylov:
+// second order (40 first-order iterations, then OVERSET_STUDY_ITERATIONS), plain Roe, Newton-Krylov:
 //   single   the near-body lattice with the default far field (5 c upstream, 8 c downstream, 5 c around);
 //   overset  the same lattice with a small far field (1 c around, 4 c downstream; BoundaryKind::overset)
 //            inside a Cartesian background reaching the same far-field box (0.15 m cells around the near-body grid).
-// Run: OVERSET_STUDY_GRID=single|overset [OVERSET_STUDY_ITERATIONS=120] [OVERSET_STUDY_OUT=dir]
+// Run: OVERSET_STUDY_GRID=single|overset [OVERSET_STUDY_ITERATIONS=100] [OVERSET_STUDY_OUT=dir]
 //      build/tests/fullorder_overset_assembly_test --gtest_also_run_disabled_tests --gtest_filter=*EulerOverset*
 // Prints CL, CD, Cm (about x = 0.6 c) every 10 iterations and writes dir/<grid>.txt; the two runs are compared
 // in docs/verification/overset.md (acceptance: forces within 0.5 %).
@@ -395,7 +444,7 @@ TEST(OversetAssembly, DISABLED_Delta80EulerOversetVsSingleGrid) {
   const char* grid_env = std::getenv("OVERSET_STUDY_GRID");
   const std::string grid = grid_env ? grid_env : "overset";
   const char* it_env = std::getenv("OVERSET_STUDY_ITERATIONS");
-  const int iterations = it_env ? std::atoi(it_env) : 120;
+  const int iterations = it_env ? std::atoi(it_env) : 100;
   const char* out_env = std::getenv("OVERSET_STUDY_OUT");
   const std::filesystem::path out = out_env ? out_env : std::string(WINGROCK_BINARY_DIR) + "/overset_study";
   std::filesystem::create_directories(out);
@@ -452,12 +501,13 @@ TEST(OversetAssembly, DISABLED_Delta80EulerOversetVsSingleGrid) {
   for (int stage = 0; stage < 2; ++stage) {
     SpatialOptions options;
     options.order = stage == 0 ? 1 : 2;
+    options.flux_options.low_mach = false;  // plain Roe, as the single-grid delta80 study (LM-Roe fails there)
     FlowResidual residual(mesh, gas, w_inf, bcs, options);
     PseudoTimeOptions pto;
     pto.cfl_start = stage == 0 ? 2.0 : 20.0;
     pto.cfl_max = stage == 0 ? 200.0 : 2000.0;
     pto.cfl_growth = 1.3;
-    pto.max_iterations = stage == 0 ? 30 : iterations;
+    pto.max_iterations = stage == 0 ? 40 : iterations;
     pto.residual_drop_orders = stage == 0 ? 3.0 : 6.0;
     pto.gmres_restart = 25;
     pto.gmres_max_iterations = 25;
