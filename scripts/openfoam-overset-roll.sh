@@ -5,10 +5,12 @@
 #
 #   scripts/openfoam-overset-roll.sh [--build DIR] [--case DIR] [--mode overset|whole] [--level coarse]
 #       [--steps-per-cycle 100] [--cycles 2] [--steps N] [--procs 1] [--outer 3] [--relax 0.3,0.7] [--ddt backward]
-#       [--method inverseDistance] [--extent UP,DOWN,LAT,VERT] [--move-steps 10] [--startup 20]
+#       [--method inverseDistance] [--extent UP,DOWN,LAT,VERT] [--background "EXPORTER ARGS"]
+#       [--search-box "X0 Y0 Z0) (X1 Y1 Z1"] [--move-steps 10] [--startup 20] [--incompressible]
 #       [--prepare-only]
 #
-# Case (agreed with the wingrock unsteady example examples/fullorder/delta80-forced-roll-openfoam-match):
+# Case (agreed with the wingrock unsteady example examples/fullorder/delta80-forced-roll-openfoam-match,
+# whose meshes are the defaults of --extent and --background, passed to export_overset_roll_meshes):
 # seed 002's 80-deg delta wing, sharp edges, coarse level; Euler (mu = 0); M = 0.2, p = 101325 Pa,
 # T = 288.15 K (V = 68.06 m/s); alpha = 20 deg (mesh at zero incidence, free stream V (cos a, 0, sin a));
 # roll about the mesh x axis (the centreline through the apex) phi(t) = 5 deg sin(2 pi f t),
@@ -55,7 +57,12 @@ relax_p=0.3
 relax_ue=0.7
 ddt=backward
 method=inverseDistance
-extent="0.25,0.35,0.35,0.3"
+# The agreed meshes (examples/fullorder/delta80-forced-roll-openfoam-match/case.toml): near-body extent
+# 1 c around, 4 c downstream; background 14 x 8 x 8 m, refinement box at 0.12 m, stretching 1.2.
+extent="1,4,1,1"
+background="--bg-lower -4,-4,-4 --bg-upper 10,4,4 --bg-box-lower -1.3,-1.6,-1.6 --bg-box-upper 5.8,1.6,1.6 --bg-spacing 0.12 --bg-stretching 1.2"
+search_box="-1.4 -1.7 -1.7) (5.9 1.7 1.7"
+search_divisions="300 140 140"
 move_steps=10
 prepare_only=0
 startup=20
@@ -75,6 +82,8 @@ while [ $# -gt 0 ]; do
     --ddt) ddt="$2"; shift 2 ;;
     --method) method="$2"; shift 2 ;;
     --extent) extent="$2"; shift 2 ;;
+    --background) background="$2"; shift 2 ;;
+    --search-box) search_box="$2"; shift 2 ;;
     --move-steps) move_steps="$2"; shift 2 ;;
     --prepare-only) prepare_only=1; shift ;;
     --startup) startup="$2"; shift 2 ;;
@@ -136,7 +145,7 @@ fill() {  # fill TEMPLATE > OUT with this run's values
       -e "s/@N_OUTER@/$n_outer/g" -e "s/@RESIDUAL_CONTROL@//g" \
       -e "s/@P_SOLVER@/$p_solver/g" \
       -e "s/@FORCES_RHO@/$forces_rho/g" -e "s/@RHO_INF@/$rho_inf/g" -e "s/@P_REF@/$p_ref/g" -e "s/@RELAX_P@/$relax_p/g" -e "s/@RELAX_UE@/$relax_ue/g" \
-      -e "s/@SEARCH_BOX@/-0.6 -0.6 -0.6) (2.0 0.6 0.6/g" -e "s/@SEARCH_DIVISIONS@/260 120 120/g" \
+      -e "s/@SEARCH_BOX@/$search_box/g" -e "s/@SEARCH_DIVISIONS@/$search_divisions/g" \
       -e "s/@SOLVER@/$solver/g" -e "s/@DYNAMIC_FV_MESH@/$dynamic_mesh/g" -e "s/@MOVING_ZONE@/$moving_zone/g" \
       -e "s/@ZONE@/${zone:-none}/g" "$1" > "$2"
 }
@@ -145,12 +154,14 @@ if [ "$mode" = overset ]; then
   solver=overRhoPimpleDyMFoam; dynamic_mesh=dynamicOversetFvMesh; moving_zone=nearbody
   p_solver="solver PBiCGStab; preconditioner DILU;"
   components=(background nearbody)
-  "$exporter" "$meshes" --level "$level" --extent "$extent" | tee "$case_dir/log.export"
+  # shellcheck disable=SC2086
+  "$exporter" "$meshes" --level "$level" --extent "$extent" $background | tee "$case_dir/log.export"
 else
   solver=rhoPimpleFoam; dynamic_mesh=dynamicMotionSolverFvMesh; moving_zone=single
   p_solver="solver GAMG; smoother GaussSeidel;"
   components=(single)
-  "$exporter" "$meshes" --level "$level" --extent "$extent" --single | tee "$case_dir/log.export"
+  # shellcheck disable=SC2086
+  "$exporter" "$meshes" --level "$level" --extent "$extent" $background --single | tee "$case_dir/log.export"
 fi
 
 if [ "$incompressible" = 1 ]; then
@@ -221,13 +232,14 @@ echo "openfoam-overset-roll: $cells cells; checkMesh: $(grep -E '^(Mesh OK|Faile
 # The cost of one mesh update (rigid motion + overset stencil update; the solver makes one per step) alone,
 # by moveDynamicMesh for --move-steps steps: it updates the mesh once per PIMPLE outer iteration and checks
 # the mesh every step, so the update costs (run with 1 outer iteration) - (the same on a static mesh, which
-# only checks it); a run with 3 outer iterations is reported as well.
+# only checks it).
 if [ "$move_steps" -gt 0 ]; then
-  for run in static 1 3; do
+  for run in static 1; do
     rm -rf "$case_dir/move" && mkdir -p "$case_dir/move"
     cp -r constant system 0 "$case_dir/move/"
     sed -i -e "s/^endTime .*/endTime         $(python3 -c "print($dt*$move_steps)");/" \
-           -e "s/^writeInterval .*/writeInterval   100000;/" "$case_dir/move/system/controlDict"
+           -e "s/^writeInterval .*/writeInterval   100000;/" -e "s/^adjustTimeStep .*/adjustTimeStep  no;/" \
+           -e "s/^deltaT .*/deltaT          $dt;/" "$case_dir/move/system/controlDict"
     outer=$run
     if [ "$run" = static ]; then
       outer=1

@@ -3,7 +3,7 @@
 
   postprocess.py summary CASE --log LOG --cells N --period T --steps-per-cycle N --amplitude-deg A
                  --q Q --area S --span B [--overset-log LOG] [--move-log LOG] --csv OUT.csv --json OUT.json
-  postprocess.py plot CSV [CSV ...] --labels A,B --out FIG.png
+  postprocess.py plot CSV [CSV ...] --labels A,B --out FIG.png [--cl-ref 0.5765] [--cl-range 0.4,0.7]
 
 summary reads the forces function object's moment file (postProcessing/forces/0/moment.dat, or the
 older forces.dat), the solver log (ExecutionTime / ClockTime after every step, the "Overset analysis"
@@ -175,23 +175,35 @@ def summary(a):
 
 
 def plot(a):
+    """Cl(t) with phi(t), CL(t), and Cl against phi (second half of each run)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     labels = a.labels.split(",") if a.labels else a.csv
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
     for name, label in zip(a.csv, labels):
-        t, phi, cl = [], [], []
+        t, phi, cl, lift = [], [], [], []
         with open(name) as f:
             next(f)
             for line in f:
                 v = [float(x) for x in line.split(",")]
-                t.append(v[0]); phi.append(v[1]); cl.append(v[2])
+                t.append(v[0]); phi.append(v[1]); cl.append(v[2]); lift.append(v[3] if len(v) > 3 else math.nan)
         ax1.plot(t, cl, label=label)
+        ax2.plot(t, lift, label=label)
         n = len(t)
-        ax2.plot(phi[n // 2:], cl[n // 2:], label=label)
-    ax1.set_xlabel("t [s]"); ax1.set_ylabel("Cl"); ax1.grid(True); ax1.legend()
-    ax2.set_xlabel("phi [deg]"); ax2.set_ylabel("Cl"); ax2.grid(True); ax2.set_title("second half of the run")
+        ax3.plot(phi[n // 2:], cl[n // 2:], label=label)
+    twin = ax1.twinx()
+    twin.plot(t, phi, "k:", lw=1)
+    twin.set_ylabel("phi [deg] (dotted)")
+    ax1.set_xlabel("t [s]"); ax1.set_ylabel("Cl"); ax1.grid(True); ax1.legend(loc="upper left")
+    ax2.set_xlabel("t [s]"); ax2.set_ylabel("CL"); ax2.grid(True)
+    if a.cl_ref is not None:
+        ax2.axhline(a.cl_ref, color="r", ls="--", lw=1, label=f"steady CL {a.cl_ref}")
+        ax2.legend()
+    if a.cl_range:
+        lo, hi = (float(x) for x in a.cl_range.split(","))
+        ax2.set_ylim(lo, hi)
+    ax3.set_xlabel("phi [deg]"); ax3.set_ylabel("Cl"); ax3.grid(True); ax3.set_title("second half of the run")
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
 
@@ -217,6 +229,8 @@ def main():
     g.add_argument("csv", nargs="+")
     g.add_argument("--labels")
     g.add_argument("--out", required=True)
+    g.add_argument("--cl-ref", type=float, help="a reference CL drawn as a line (the steady value)")
+    g.add_argument("--cl-range", help="LO,HI of the CL axis")
     a = p.parse_args()
     summary(a) if a.command == "summary" else plot(a)
 
