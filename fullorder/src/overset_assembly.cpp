@@ -74,7 +74,8 @@ std::string OversetOptions::validate() const {
     return "min_donor_quality = " + std::to_string(min_donor_quality) + ": must be in (0, 1]";
   if (orphan_rule != "nearest_donor" && orphan_rule != "error")
     return "orphan_rule = '" + orphan_rule + "': must be nearest_donor or error";
-  if (search_candidates < 1) return "search_candidates = " + std::to_string(search_candidates) + ": must be >= 1";
+  if (search_candidates < 1 || search_candidates > 64)
+    return "search_candidates = " + std::to_string(search_candidates) + ": must be in [1, 64]";
   if (max_walk_steps < 0) return "max_walk_steps = " + std::to_string(max_walk_steps) + ": must be >= 0";
   if (!(containment_tolerance >= 0.0))
     return "containment_tolerance = " + std::to_string(containment_tolerance) + ": must be >= 0";

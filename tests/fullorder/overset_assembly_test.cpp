@@ -276,6 +276,7 @@ TEST(OversetAssembly, ComponentOutsideBackgroundIsAnError) {
     ADD_FAILURE() << "no error";
   } catch (const OversetError& e) {
     const std::string what = e.what();
+    std::printf("%s\n", what.c_str());
     EXPECT_NE(what.find("a component lies (partly) outside the background: component 'inner' cell "), std::string::npos) << what;
     EXPECT_NE(what.find("has no donor and is not inside any other component"), std::string::npos) << what;
   }

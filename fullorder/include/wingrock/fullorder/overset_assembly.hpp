@@ -86,7 +86,7 @@ struct OversetOptions {
   double min_donor_quality = 0.1;               // 1 / sum |w| below this: donor-cell fallback; in (0, 1]
   bool allow_receptor_donors = false;           // receptors may donate (else only field cells)
   std::string orphan_rule = "nearest_donor";    // "nearest_donor" | "error"
-  int search_candidates = 8;                    // nearest centroids tested for containment; >= 1
+  int search_candidates = 8;                    // nearest centroids tested for containment; in [1, 64]
   int max_walk_steps = 500;                     // face walk after the candidates; >= 0
   double containment_tolerance = 1e-9;          // relative to the cell size, for points on a face; >= 0
   std::vector<DonorRule> donor_rules;
