@@ -40,7 +40,7 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
       gas_(gas),
       free_stream_(free_stream),
       options_(options),
-      gradients_(mesh, options.gradient_stencil),
+      gradients_(mesh, options.gradient_stencil, {}, symmetry_faces(mesh, boundaries)),
       interior_gradients_(mesh, options.gradient_stencil, symmetry_faces(mesh, boundaries), symmetry_faces(mesh, boundaries)) {
   if (const std::string problem = options.validate(); !problem.empty())
     throw std::invalid_argument("spatial options: " + problem);
@@ -145,7 +145,7 @@ void FlowResidual::cache_face_geometry() {
 
 void FlowResidual::update_geometry() {
   cache_face_geometry();
-  gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil);
+  gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, {}, symmetry_faces(mesh_, boundary_of_patch_));
   interior_gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, symmetry_faces(mesh_, boundary_of_patch_),
                                               symmetry_faces(mesh_, boundary_of_patch_));
 }
@@ -198,8 +198,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
   if (second || viscous) {
     // Boundary face states from the cell-centre states are O(h) off, which would make the gradients of
     // boundary cells O(1) wrong; the face states come instead from the interior state extrapolated with
-    // gradients of the interior stencil (plus symmetry planes, whose slip state of the cell-centre value is
-    // exact to O(h^2) at the projection of the cell centre onto the plane).
+    // gradients of the interior stencil (plus symmetry planes, as mirror images of the cell).
     interior_gradients_.compute(mesh_, w_, boundary_face_, grad_);
     for (Index f = ni; f < nf; ++f) {
       const auto b = static_cast<std::size_t>(f - ni);

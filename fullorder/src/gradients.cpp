@@ -17,25 +17,29 @@ double weight_of(const Vec3& dx) { return 1.0 / (dx[0] * dx[0] + dx[1] * dx[1] +
 
 LeastSquaresGradients::LeastSquaresGradients(const Mesh& mesh, GradientStencil stencil,
                                              const std::vector<bool>& use_boundary_face,
-                                             const std::vector<bool>& at_projection) {
+                                             const std::vector<bool>& mirror) {
   const Index nc = mesh.num_cells(), nf = mesh.num_faces(), ni = mesh.num_interior_faces();
   const std::size_t nb = static_cast<std::size_t>(nf - ni);
   if (!use_boundary_face.empty() && use_boundary_face.size() != nb)
     throw MeshError("least-squares gradient: one flag per boundary face expected");
-  if (!at_projection.empty() && at_projection.size() != nb)
-    throw MeshError("least-squares gradient: one projection flag per boundary face expected");
+  if (!mirror.empty() && mirror.size() != nb)
+    throw MeshError("least-squares gradient: one mirror flag per boundary face expected");
   const auto centres = mesh.cell_centroids();
   const auto face_centroids = mesh.face_centroids();
-  // The data point of each boundary face (index f - ni; interior entries unused).
+  // The data point of each boundary face (index f; interior entries unused): the face centroid, or for a
+  // mirror face the owner's centre reflected in the face plane.
   std::vector<Vec3> faces(face_centroids.begin(), face_centroids.end());
-  for (std::size_t b = 0; b < at_projection.size(); ++b) {
-    if (!at_projection[b]) continue;
+  mirror_normal_.assign(nb, Vec3{0.0, 0.0, 0.0});
+  for (std::size_t b = 0; b < mirror.size(); ++b) {
+    if (!mirror[b]) continue;
     const std::size_t f = b + static_cast<std::size_t>(ni);
     const Vec3& s = mesh.face_area_vectors()[f];
     const Vec3& xc = centres[static_cast<std::size_t>(mesh.face_owner(static_cast<Index>(f)))];
-    const double s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-    const double t = ((faces[f][0] - xc[0]) * s[0] + (faces[f][1] - xc[1]) * s[1] + (faces[f][2] - xc[2]) * s[2]) / s2;
-    faces[f] = {xc[0] + t * s[0], xc[1] + t * s[1], xc[2] + t * s[2]};
+    const double a = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    const Vec3 n{s[0] / a, s[1] / a, s[2] / a};
+    const double d = (faces[f][0] - xc[0]) * n[0] + (faces[f][1] - xc[1]) * n[1] + (faces[f][2] - xc[2]) * n[2];
+    faces[f] = {xc[0] + 2.0 * d * n[0], xc[1] + 2.0 * d * n[1], xc[2] + 2.0 * d * n[2]};
+    mirror_normal_[b] = n;
   }
 
   // Neighbour lists.
@@ -144,6 +148,16 @@ void LeastSquaresGradients::compute(const Mesh& mesh, std::span<const FlowVector
     for (Index k = cell_boundary_offsets_[ci]; k < cell_boundary_offsets_[ci + 1]; ++k) {
       const auto b = static_cast<std::size_t>(cell_boundary_faces_[static_cast<std::size_t>(k)]);
       const Vec3& wt = boundary_weight_[b];
+      const Vec3& n = mirror_normal_[b];
+      if (n[0] != 0.0 || n[1] != 0.0 || n[2] != 0.0) {
+        // Mirror image: the same scalars, the velocity reflected, so only the velocity differs.
+        const double qn = w[ci][1] * n[0] + w[ci][2] * n[1] + w[ci][3] * n[2];
+        for (int v = 1; v <= 3; ++v) {
+          const double d = -2.0 * qn * n[static_cast<std::size_t>(v - 1)];
+          for (int x = 0; x < 3; ++x) g[v][x] += wt[x] * d;
+        }
+        continue;
+      }
       for (int v = 0; v < kFlowVariables; ++v) {
         const double d = boundary_values[b][v] - w[ci][v];
         for (int x = 0; x < 3; ++x) g[v][x] += wt[x] * d;

@@ -96,11 +96,20 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
   EXPECT_TRUE(result.converged) << result.stop_reason << " after " << result.iterations << " iterations, "
                                 << result.drop_orders << " orders";
   double e_rho = 0.0, e_p = 0.0, volume = 0.0, e_in = 0.0, v_in = 0.0;
+  // MMS_DUMP=PREFIX writes PREFIX<n>.csv: per cell x, y, z, density and pressure errors (for looking).
+  std::FILE* dump = nullptr;
+  if (const char* prefix = std::getenv("MMS_DUMP")) {
+    dump = std::fopen((std::string(prefix) + std::to_string(n) + ".csv").c_str(), "w");
+    if (dump) std::fprintf(dump, "x,y,z,e_rho,e_p\n");
+  }
   for (Index c = 0; c < mesh.num_cells(); ++c) {
     const Vec3& x = mesh.cell_centroids()[static_cast<std::size_t>(c)];
     const FlowVector exact = test::manufactured_primitive(x[0], x[1], kLength);
     const FlowVector w = primitive_from_conservative(u[static_cast<std::size_t>(c)], gas.gamma);
     const double v = mesh.cell_volumes()[static_cast<std::size_t>(c)];
+    if (dump)
+      std::fprintf(dump, "%.9g,%.9g,%.9g,%.6e,%.6e\n", x[0], x[1], x[2], (w[0] - exact[0]) / reference[0],
+                   (w[4] - exact[4]) / reference[4]);
     e_rho += v * std::pow((w[0] - exact[0]) / reference[0], 2);
     e_p += v * std::pow((w[4] - exact[4]) / reference[4], 2);
     volume += v;
@@ -109,6 +118,7 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
       v_in += v;
     }
   }
+  if (dump) std::fclose(dump);
   if (std::getenv("MMS_VERBOSE")) std::printf("  interior L2(rho) %.3e\n", std::sqrt(e_in / v_in));
   std::printf("  %-8s n = %3d  cells %6d  iterations %3d  L2(rho) %.3e  L2(p) %.3e\n", flux.c_str(), n,
               mesh.num_cells(), result.iterations, std::sqrt(e_rho / volume), std::sqrt(e_p / volume));

@@ -11,12 +11,14 @@
 // 35x25,69x49,137x97), table of Cf(0.97), CD, iterations and wall time; WINGROCK_SA_CF_CSV writes Cf(x).
 // Debug switches (environment): WINGROCK_VERBOSE (progress every 10 iterations), WINGROCK_SA_CFL_MAX,
 // WINGROCK_SA_GMRES (vectors), WINGROCK_SA_GMRES_TOL, WINGROCK_SA_KRYLOV, WINGROCK_SA_CFL_GROWTH,
-// WINGROCK_SA_TCFL (turbulence CFL factor), WINGROCK_SA_LAMINAR (no eddy viscosity).
+// WINGROCK_SA_TCFL (turbulence CFL factor), WINGROCK_SA_LAMINAR (no eddy viscosity), WINGROCK_SA_CF_HISTORY
+// (Cf(0.97) after every iteration, appended to that file).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -87,8 +89,37 @@ FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_n
   if (!std::getenv("WINGROCK_SA_LAMINAR")) solver.set_turbulence(model.get());
   else residual.set_eddy_viscosity({});
   const bool verbose = std::getenv("WINGROCK_VERBOSE") != nullptr;
+  // WINGROCK_SA_CF_HISTORY=FILE appends (level, iteration, wall s, CPU s, Cf(0.97), drops) after every
+  // iteration, from the state and the face states of the iteration's last evaluation (for the time-to-Cf
+  // comparison of scripts/tmr-flatplate-study.sh --compare).
+  std::ofstream cf_history;
+  if (const char* path = std::getenv("WINGROCK_SA_CF_HISTORY")) cf_history.open(path, std::ios::app);
+  cf_history.precision(10);
+  const double q_inf = 0.5 * rho * speed * speed;
+  auto current_cf097 = [&]() {
+    const BoundaryPatch& plate = mesh.patches()[mesh.patch_index("plate")];
+    double below = -1.0, above = 1e30, cf_below = 0.0, cf_above = 0.0;
+    for (Index f = plate.first_face; f < plate.first_face + plate.num_faces; ++f) {
+      const Vec3& xf = mesh.face_centroids()[static_cast<std::size_t>(f)];
+      const Index c = mesh.face_owner(f);
+      const FlowVector w = primitive_from_conservative(u[static_cast<std::size_t>(c)], gas.gamma);
+      const FlowVector& wf = residual.boundary_face_states()[static_cast<std::size_t>(f - mesh.num_interior_faces())];
+      const double d = mesh.cell_centroids()[static_cast<std::size_t>(c)][1] - xf[1];
+      const double cf = laminar_viscosity(gas, wf[4] / (wf[0] * gas.gas_constant)) * w[1] / d / q_inf;
+      if (xf[0] <= 0.97 && xf[0] > below) below = xf[0], cf_below = cf;
+      if (xf[0] > 0.97 && xf[0] < above) above = xf[0], cf_above = cf;
+    }
+    const double t = (0.97 - below) / (above - below);
+    return (1.0 - t) * cf_below + t * cf_above;
+  };
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();  // process CPU time, all threads
   const PseudoTimeResult result = solver.solve(u, [&](const IterationReport& r) {
+    if (cf_history.is_open())
+      cf_history << level << ',' << r.iteration << ','
+                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << ','
+                 << static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC << ',' << current_cf097() << ','
+                 << r.drop_orders << ',' << r.turbulence_drop_orders << std::endl;
     if (verbose && (r.iteration % 10 == 0 || r.rejected))
       std::printf("    %s it %4d  res %.3e  drop %.2f  turb %.2f  cfl %.3g  lin %d/%d %s\n", level.c_str(), r.iteration,
                   r.residual, r.drop_orders, r.turbulence_drop_orders, r.cfl, r.linear_iterations,

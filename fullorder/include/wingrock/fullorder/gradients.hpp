@@ -27,15 +27,16 @@ class LeastSquaresGradients {
   // a cell whose stencil without its unflagged boundary faces is rank deficient falls back to all of
   // them. Throws MeshError naming the cell if a normal matrix is singular even then.
   //
-  // `at_projection`: one flag per boundary face, empty = none. A flagged face's data point is the
-  // projection of its owner's centre onto the face plane, x_c + ((x_f - x_c) . n) n, instead of the face
-  // centroid: for a face whose value is the owner's own state made to satisfy the condition (a symmetry
-  // plane's slip state of the cell-centre value) that is where the value is right to O(h^2) for a solution
-  // symmetric about the plane. At the face centroid it would be O(h) off wherever the centroid is not
-  // straight across from the cell centre (tetrahedra, prisms), and the gradient O(1) wrong.
+  //
+  // `mirror`: one flag per boundary face, empty = none; for symmetry planes, with primitive variables
+  // (rho, u, v, w, p). A flagged face's data is the owner's mirror image in the face plane — the centre
+  // reflected, the same density and pressure, the velocity reflected — which is exact data for a solution
+  // symmetric about the plane (the ghost cell of a mirrored mesh); its boundary value is not used. A face
+  // state at the face centroid would need an extrapolation first, and the cell-centre state there is O(h)
+  // off wherever the centroid is not straight across from the cell centre (tetrahedra, prisms), making the
+  // gradient O(1) wrong.
   explicit LeastSquaresGradients(const Mesh& mesh, GradientStencil stencil = GradientStencil::face,
-                                 const std::vector<bool>& use_boundary_face = {},
-                                 const std::vector<bool>& at_projection = {});
+                                 const std::vector<bool>& use_boundary_face = {}, const std::vector<bool>& mirror = {});
 
   // w: one primitive (or any) vector per cell; boundary_values: one per boundary face, in face order from
   // num_interior_faces(). out: one gradient per cell. OpenMP over cells.
@@ -51,6 +52,7 @@ class LeastSquaresGradients {
   std::vector<Index> offsets_, neighbours_;
   std::vector<Vec3> weights_;
   std::vector<Vec3> boundary_weight_;     // per boundary face (zero when unused)
+  std::vector<Vec3> mirror_normal_;       // per boundary face: unit normal of a mirror face, else zero
   std::vector<Index> cell_boundary_offsets_, cell_boundary_faces_;  // boundary faces (0-based) of each cell
 };
 
