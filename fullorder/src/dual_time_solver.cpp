@@ -76,6 +76,35 @@ void DualTimeSolver::set_turbulence(TurbulenceModel* model) {
 
 void DualTimeSolver::set_constraint(CellConstraint constraint) { inner_.set_constraint(std::move(constraint)); }
 
+void DualTimeSolver::finish_step(const std::vector<FlowVector>& u_n, std::vector<double> turbulence_n,
+                                 std::vector<Vec3> x_new, std::span<const double> v_new) {
+  state_.previous = u_n;
+  if (turbulence_) state_.previous_turbulence = std::move(turbulence_n);
+  state_.previous_nodes = std::move(state_.nodes);
+  state_.nodes = std::move(x_new);
+  state_.previous_volumes = std::move(state_.volumes);
+  state_.volumes.assign(v_new.begin(), v_new.end());
+  state_.step += 1;
+  state_.time += options_.time_step;
+}
+
+// The scaled norm of R(U) + a U - S as PseudoTimeSolver measures it (each equation over its free-stream
+// flux rho c, rho c^2, rho c^3), with the time term and source of the current step.
+double DualTimeSolver::scaled_unsteady_residual(const std::vector<FlowVector>& u) {
+  std::vector<FlowVector> r(u.size());
+  residual_.evaluate(u, r);
+  const FlowVector& w = residual_.free_stream();
+  const double c = sound_speed(w, residual_.gas().gamma);
+  const FlowVector scale{w[0] * c, w[0] * c * c, w[0] * c * c, w[0] * c * c, w[0] * c * c * c};
+  double sum = 0.0;
+  for (std::size_t i = 0; i < u.size(); ++i)
+    for (int k = 0; k < kFlowVariables; ++k) {
+      const double v = (r[i][k] + time_diagonal_[i] * u[i][k] - time_source_[i][k]) / scale[k];
+      sum += v * v;
+    }
+  return std::sqrt(sum);
+}
+
 DualTimeStepReport DualTimeSolver::step(std::vector<FlowVector>& u,
                                         const std::function<bool(const IterationReport&)>& inner_progress) {
   const auto started = std::chrono::steady_clock::now();
@@ -155,11 +184,26 @@ DualTimeStepReport DualTimeSolver::step(std::vector<FlowVector>& u,
       }
     turbulence_->set_time_term(std::move(t_diagonal), std::move(t_source));
   }
+  time_diagonal_ = diagonal;
+  time_source_ = source;
   inner_.set_time_term(std::move(diagonal));
   inner_.set_source(std::move(source));
 
   bool floor_reached = false, caller_stopped = false;
   const double floor = options_.inner_residual_floor;
+  // A step whose initial guess already meets the floor (a uniform flow on a GCL-consistent moving mesh)
+  // needs no inner iteration: one evaluation of R* instead of a Jacobian and Krylov solve on round-off.
+  if (floor > 0.0 && !turbulence_) {
+    const double start = scaled_unsteady_residual(u);
+    if (start < floor) {
+      report.inner_converged = true;
+      report.inner_stop_reason = "floor";
+      report.inner_residual = start;
+      finish_step(u_n, {}, std::move(x_new), v_new);
+      report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      return report;
+    }
+  }
   auto progress = [&](const IterationReport& r) {
     if (inner_progress && !inner_progress(r)) {
       caller_stopped = true;
@@ -182,14 +226,7 @@ DualTimeStepReport DualTimeSolver::step(std::vector<FlowVector>& u,
   report.inner_stop_reason = floor_reached && !caller_stopped ? "floor" : inner.stop_reason;
 
   // 5. Shift the levels.
-  state_.previous = u_n;
-  if (turbulence_) state_.previous_turbulence = std::move(turbulence_n);
-  state_.previous_nodes = std::move(state_.nodes);
-  state_.nodes = std::move(x_new);
-  state_.previous_volumes = std::move(state_.volumes);
-  state_.volumes.assign(v_new.begin(), v_new.end());
-  state_.step = report.step;
-  state_.time = t_new;
+  finish_step(u_n, std::move(turbulence_n), std::move(x_new), v_new);
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return report;
 }

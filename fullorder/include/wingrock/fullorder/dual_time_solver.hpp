@@ -42,6 +42,7 @@ struct DualTimeOptions {
   PseudoTimeOptions inner = default_inner();
   // The inner iterations also stop when the scaled residual (IterationReport::residual, m^2) falls below
   // this absolute floor (0 = off): a step that starts at round-off, e.g. a uniform flow, needs no drop.
+  // Laminar / Euler: a step whose initial guess U^n already meets the floor runs no inner iteration.
   double inner_residual_floor = 0.0;
   // URANS on a deforming mesh: recompute the wall distance every step (rigid motion keeps it).
   bool update_wall_distance = false;
@@ -132,6 +133,11 @@ class DualTimeSolver {
   TurbulenceModel* turbulence_ = nullptr;
   std::function<void(TimeLevels&)> after_motion_;
   DualTimeState state_;
+  std::vector<double> time_diagonal_;     // a_c of the current step
+  std::vector<FlowVector> time_source_;   // S_c of the current step
+  void finish_step(const std::vector<FlowVector>& u_n, std::vector<double> turbulence_n, std::vector<Vec3> x_new,
+                   std::span<const double> v_new);
+  double scaled_unsteady_residual(const std::vector<FlowVector>& u);
 };
 
 }  // namespace wingrock::fullorder
