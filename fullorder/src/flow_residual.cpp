@@ -250,6 +250,35 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
       const Vec3 avg{0.5 * (tl[0] + tr[0]), 0.5 * (tl[1] + tr[1]), 0.5 * (tl[2] + tr[2])};
       g[3] = corrected_face_gradient(avg, t_left, t_right, d);
       temperature = 0.5 * (t_left + t_right);
+    } else if (boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[static_cast<std::size_t>(f - ni)])].kind ==
+               BoundaryKind::symmetry) {
+      // Symmetry plane: the face between the cell and its mirror image (centres 2 d_n apart along n, the
+      // velocity and its gradient reflected), so the normal derivatives of the even quantities vanish at
+      // the plane. From the face centroid instead, the one-sided difference along the oblique centre-to-face
+      // vector leaves an O(h) shear stress on tetrahedra: an O(1) truncation error in every cell on the plane.
+      const Vec3& xf = face_centres[fi];
+      const double dn = (xf[0] - centres[o][0]) * n[0] + (xf[1] - centres[o][1]) * n[1] + (xf[2] - centres[o][2]) * n[2];
+      const double qn = w_[o][1] * n[0] + w_[o][2] * n[1] + w_[o][3] * n[2];
+      for (int i = 0; i < 3; ++i) {
+        // Row i of (G + R G R) / 2 with R = I - 2 n n^T, then the normal difference (u_i - u_i^mirror) / (2 dn).
+        const Vec3& gi = grad_[o][1 + i];
+        Vec3 gn{};  // G^T n  (column sums along n)
+        for (int j = 0; j < 3; ++j) gn[j] = grad_[o][1][j] * n[0] + grad_[o][2][j] * n[1] + grad_[o][3][j] * n[2];
+        const double gi_n = gi[0] * n[0] + gi[1] * n[1] + gi[2] * n[2];
+        const double n_g_n = gn[0] * n[0] + gn[1] * n[1] + gn[2] * n[2];
+        Vec3 avg;
+        for (int j = 0; j < 3; ++j)
+          avg[j] = gi[j] - n[i] * gn[j] - gi_n * n[j] + 2.0 * n[i] * n_g_n * n[j];
+        const double difference = -qn * n[i] / dn;  // (u_i^mirror - u_i) / (2 dn), u^mirror = u - 2 qn n
+        const double along = avg[0] * n[0] + avg[1] * n[1] + avg[2] * n[2];
+        for (int j = 0; j < 3; ++j) g[static_cast<std::size_t>(i)][j] = avg[j] + (difference - along) * n[j];
+        velocity[static_cast<std::size_t>(i)] = w_[o][1 + i] - qn * n[i];
+      }
+      g[3] = {tl[0] - (tl[0] * n[0] + tl[1] * n[1] + tl[2] * n[2]) * n[0],
+              tl[1] - (tl[0] * n[0] + tl[1] * n[1] + tl[2] * n[2]) * n[1],
+              tl[2] - (tl[0] * n[0] + tl[1] * n[1] + tl[2] * n[2]) * n[2]};
+      temperature = t_left;
+      heat_flux = false;
     } else {
       const auto b = static_cast<std::size_t>(f - ni);
       const FlowVector& wf = boundary_face_[b];

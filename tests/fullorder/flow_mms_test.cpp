@@ -1,7 +1,8 @@
 // Order of accuracy of the second-order Euler and laminar Navier-Stokes discretisations by the method of
 // manufactured solutions:
 // the discrete steady state with the exact source is compared with the manufactured solution on three
-// nested meshes (smoothly distorted, non-orthogonal hexahedra), Newton-Krylov to 10 orders on each.
+// nested meshes (smoothly distorted, non-orthogonal hexahedra, and the same split into tetrahedra),
+// Newton-Krylov to 10 orders on each.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,8 +21,7 @@ namespace {
 
 constexpr double kLength = 1.0;
 
-// Study switches (environment, for the disabled studies): MMS_THICKNESS=fixed keeps the layer 0.05 thick
-// on every level instead of one in-plane spacing.
+// Study switch (environment): MMS_THICKNESS=fixed keeps the layer 0.05 thick on every level for every shape.
 bool fixed_thickness() {
   const char* t = std::getenv("MMS_THICKNESS");
   return t != nullptr && std::string(t) == "fixed";
@@ -33,10 +33,14 @@ BlockMeshSpec spec_for(int n, BlockCellShape shape) {
   spec.nj = n;
   spec.nk = 1;
   spec.shape = shape;
-  // Smooth distortion of the unit square (Jacobian > 0), one cell thick in z. The thickness is one
-  // in-plane spacing so that every level is the same mesh scaled (a systematic refinement: the cell shapes,
-  // hence the constant of the truncation error, do not change with n).
-  const double thickness = fixed_thickness() ? 0.05 : kLength / n;
+  // Smooth distortion of the unit square (Jacobian > 0), one cell thick in z. Split cells (tetrahedra,
+  // prisms, pyramids) take a layer one in-plane spacing thick, so that every level is the same mesh scaled
+  // (a systematic refinement: the cell shapes, hence the constant of the truncation error, do not change
+  // with n; with a fixed 0.05 the tetrahedra went from flat to needle-like across the levels). The
+  // hexahedra are extruded, and for this z-independent solution their thickness does not enter the discrete
+  // solution (errors identical to 4 digits with 0.05 and 1/n); they keep 0.05, where the Navier-Stokes
+  // levels converge in fewer iterations.
+  const double thickness = shape == BlockCellShape::hexa || fixed_thickness() ? 0.05 : kLength / n;
   spec.map = [thickness](double x, double y, double z) {
     return Vec3{x + 0.05 * std::sin(2.0 * std::numbers::pi * y), y + 0.05 * std::sin(2.0 * std::numbers::pi * x),
                 thickness * z};
@@ -129,13 +133,14 @@ struct Case {
   BlockCellShape shape;
   const char* flux;
   double mu;  // Pa s; 0 = Euler. Roy et al.'s Navier-Stokes case uses mu = 10 (Re ~ 10 on the unit square)
+  int coarsest = 12;  // levels coarsest, 2x, 4x cells per direction
 };
 
 class FlowMms : public ::testing::TestWithParam<Case> {};
 
 // Observed order p = log2(e_h / e_{h/2}) on the two finest levels; the issue requires >= 1.9.
 TEST_P(FlowMms, ObservedOrderIsSecond) {
-  const int levels[3] = {12, 24, 48};
+  const int levels[3] = {GetParam().coarsest, 2 * GetParam().coarsest, 4 * GetParam().coarsest};
   std::pair<double, double> e[3];
   for (int i = 0; i < 3; ++i) e[i] = solve_and_measure(levels[i], GetParam().shape, GetParam().flux, GetParam().mu);
   const double p_rho = std::log2(e[1].first / e[2].first), p_p = std::log2(e[1].second / e[2].second);
@@ -145,11 +150,14 @@ TEST_P(FlowMms, ObservedOrderIsSecond) {
   EXPECT_GE(p_p, 1.9);
 }
 
-// Tetrahedra (vertex stencil) are a documented study, not a ctest case: on the one-cell-thick tetrahedral
-// layer the pressure converges at 1.98 but the density at 1.66 (docs/verification/fullorder.md), and the
-// 14k-cell level takes minutes here.
 INSTANTIATE_TEST_SUITE_P(DistortedHexahedra, FlowMms,
                          ::testing::Values(Case{BlockCellShape::hexa, "roe", 0.0}, Case{BlockCellShape::hexa, "roe", 10.0}),
+                         [](const auto& info) { return std::string(info.param.mu > 0.0 ? "navier_stokes" : "euler"); });
+
+// Tetrahedra (Kuhn split of the same hexahedra, vertex stencil), levels 8, 16, 32 (6144 cells) to stay
+// inside the ctest budget; measured 1.944 / 1.925 on the coarser pair, 1.903 / 1.902 on the finer
+// (docs/verification/steady.md). The Navier-Stokes case on tetrahedra is open (same file).
+INSTANTIATE_TEST_SUITE_P(DistortedTetrahedra, FlowMms, ::testing::Values(Case{BlockCellShape::tetra, "roe", 0.0, 8}),
                          [](const auto& info) { return std::string(info.param.mu > 0.0 ? "navier_stokes" : "euler"); });
 
 // Study driver: MMS_SHAPE = hexa | tetra | prism | pyramid, MMS_MU (Pa s), MMS_LEVELS = "12,24,48,96",
