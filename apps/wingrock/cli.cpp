@@ -8,6 +8,7 @@
 #include "wingrock/basins_command.hpp"
 #include "wingrock/bifurcate_command.hpp"
 #include "wingrock/campaign_command.hpp"
+#include "wingrock/run_command.hpp"
 #include "wingrock/command_context.hpp"
 #include "wingrock/derivatives_command.hpp"
 #include "wingrock/identify_command.hpp"
@@ -57,6 +58,8 @@ int run_wingrock(const std::vector<std::string>& args, std::ostream& out, std::o
   CLI::App* solve_cmd = add_solve_command(app, solve_settings);
   CampaignSettings campaign_settings;
   CLI::App* campaign_cmd = add_campaign_command(app, campaign_settings);
+  RunSettings run_settings;
+  CLI::App* run_cmd = add_run_command(app, run_settings);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them in reverse order
@@ -90,6 +93,7 @@ int run_wingrock(const std::vector<std::string>& args, std::ostream& out, std::o
     if (mesh_cmd->parsed()) return run_mesh(mesh_settings, context);
     if (solve_cmd->parsed()) return run_solve(solve_settings, context);
     if (campaign_cmd->parsed()) return run_campaign_command(campaign_settings, context);
+    if (run_cmd->parsed()) return run_run(run_settings, context);
   } catch (const UsageError& e) {
     err << "wingrock: error: " << one_line(e.what()) << "\n";
     return kExitBadInput;
