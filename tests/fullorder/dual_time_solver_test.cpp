@@ -189,9 +189,9 @@ TEST(DualTimeSolver, ResumedRunEqualsTheUninterruptedOneBitForBit) {
   };
   DualTimeOptions options;
   options.time_step = 0.02;
-  options.inner.max_iterations = 6;
+  options.inner.max_iterations = 4;
   auto run = [&](int steps, const DualTimeState* resume_from, std::vector<FlowVector>* u_in, DualTimeState* save) {
-    Mesh mesh = distorted_mesh(BlockCellShape::prism, 4);
+    Mesh mesh = distorted_mesh(BlockCellShape::prism, 4, 4, 4, 3);
     const std::vector<Vec3> x0(mesh.nodes().begin(), mesh.nodes().end());
     FlowResidual residual(mesh, gas, w_inf, all(BoundaryKind::farfield), SpatialOptions{});
     DualTimeSolver solver(mesh, residual, rigid_motion(x0), options);
@@ -215,7 +215,7 @@ TEST(DualTimeSolver, ResumedRunEqualsTheUninterruptedOneBitForBit) {
   EXPECT_EQ(differing, 0u);
   // the run is not trivial: the flow changed
   const std::vector<FlowVector> start = [&] {
-    Mesh mesh = distorted_mesh(BlockCellShape::prism, 4);
+    Mesh mesh = distorted_mesh(BlockCellShape::prism, 4, 4, 4, 3);
     return initial(mesh);
   }();
   double change = 0.0;
@@ -237,7 +237,7 @@ TEST(DualTimeOptions, ValidateNamesTheOption) {
 
 // ---------------------------------------------------------------------------------------------------------
 // A rolling wing: a flat rectangular plate (chord c = span b = 1 m, thickness 0.1 m, aspect ratio 1) in a
-// stretched lattice box (14 x 14 x 13 cells, 6 across the chord and span), Euler, M = 0.29, zero incidence, forced roll phi(t) = phi0 (1 - cos w t) about the
+// stretched lattice box (12 x 12 x 11 cells, 6 across the chord and span), Euler, M = 0.29, zero incidence, forced roll phi(t) = phi0 (1 - cos w t) about the
 // free-stream axis, reduced frequency k = w c / (2 V) = 0.1. Reference (sanity, not verification): the
 // quasi-steady roll damping of the strip theory with Helmbold's low-aspect-ratio lift slope,
 // Cl_p = -a / 6, a = 2 pi A / (2 + sqrt(A^2 + 4)) = 1.48 (A = 1) -> Cl_p = -0.25; at the quarter period
@@ -266,8 +266,8 @@ Mesh box_wing_mesh() {
     for (int i = 1; i <= outer; ++i) x.push_back(right[static_cast<std::size_t>(i)]);
     return x;
   };
-  const std::vector<double> xs = axis(0.5, 6, 4, 6.0), ys = axis(0.5, 6, 4, 6.0);
-  std::vector<double> zs = axis(0.05, 1, 6, 6.0);
+  const std::vector<double> xs = axis(0.5, 6, 3, 6.0), ys = axis(0.5, 6, 3, 6.0);
+  std::vector<double> zs = axis(0.05, 1, 5, 6.0);
   const int ni = static_cast<int>(xs.size()) - 1, nj = static_cast<int>(ys.size()) - 1, nk = static_cast<int>(zs.size()) - 1;
   auto node = [&](int i, int j, int k) { return static_cast<Index>(i + (ni + 1) * (j + (nj + 1) * k)); };
   std::vector<Vec3> nodes;

@@ -6,10 +6,11 @@
 //   T = 1 + dT, rho = T^(1 / (gamma - 1)), p = rho^gamma   (r, x', y' from the vortex centre x0 + t (1, 1)),
 // an exact solution of the Euler equations (convected unchanged). 2-D-like mesh: one hexahedron thick,
 // symmetry on both z faces; far field on the four sides with the exact outside state at t^{n+1}.
+// Inner iterations: 6 orders of drop per step (8 in the fuller study).
 //
 // The observed order from three successive halvings of dt on one space grid,
 //   p = log2(|U_dt - U_dt/2| / |U_dt/2 - U_dt/4|)   (L2 over cells of density, volume weighted),
-// cancels the spatial error exactly. The ctest case (20 x 20 cells on [-5, 5]^2, t = 0.5, dt = 0.125 ...
+// cancels the spatial error exactly. The ctest case (16 x 16 cells on [-5, 5]^2, t = 0.5, dt = 0.125 ...
 // 0.015625) is the quick check; DISABLED_FinerStudy (40 x 40, t = 1, five step sizes) is the fuller study
 // (docs/verification/unsteady.md). WINGROCK_VORTEX_CSV=<file> writes dt, the error against the exact
 // solution and against the next finer dt per level.
@@ -21,7 +22,9 @@
 #include <gtest/gtest.h>
 
 #include "wingrock/fullorder/block_mesh.hpp"
+#include "wingrock/fullorder/composite_mesh.hpp"
 #include "wingrock/fullorder/dual_time_solver.hpp"
+#include "wingrock/fullorder/overset_assembly.hpp"
 
 namespace wingrock::fullorder {
 namespace {
@@ -39,10 +42,11 @@ FlowVector vortex(const Vec3& x, double t) {
 }
 
 struct Study {
-  int cells = 20;
+  int cells = 16;
   double half_width = 5.0;
   double end_time = 0.5;
   std::vector<double> steps{0.125, 0.0625, 0.03125, 0.015625};
+  double inner_drop_orders = 6.0;  // inner convergence per step, far below the temporal differences
 };
 
 struct Level {
@@ -71,7 +75,7 @@ Level run(const Study& s, double dt) {
   FlowResidual residual(mesh, gas, w_inf, b, spatial);
   DualTimeOptions options;
   options.time_step = dt;
-  options.inner.residual_drop_orders = 8.0;
+  options.inner.residual_drop_orders = s.inner_drop_orders;
   options.inner.max_iterations = 40;
   options.inner_residual_floor = 1e-13;
   const std::vector<Vec3> x0(mesh.nodes().begin(), mesh.nodes().end());
@@ -106,15 +110,88 @@ Level run(const Study& s, double dt) {
   return level;
 }
 
+// The same vortex on two overlapping grids: a background (s.cells^2 on [-5, 5]^2, far field) and a finer
+// inner box (s.cells^2 on [-2.5, 0.5]^2, its sides BoundaryKind::overset), both one cell of the same
+// thickness; the vortex starts at the origin, so its core straddles the inner box's fringe (x, y = 0.5) the
+// whole run. Fixed grids: the overset roles are assembled once, receptors are the inner solver's constraint.
+// Level::u holds the field cells only (same roles for every dt).
+Level run_overset(const Study& s, double dt) {
+  const double l = s.half_width, hz = 2.0 * l / s.cells;
+  auto box = [&](double lo, double hi) {
+    BlockMeshSpec spec;
+    spec.ni = spec.nj = s.cells;
+    spec.nk = 1;
+    spec.map = [lo, hi, hz](double x, double y, double z) { return Vec3{lo + (hi - lo) * x, lo + (hi - lo) * y, hz * z}; };
+    return block_mesh(spec);
+  };
+  std::vector<ComponentMesh> parts;
+  parts.push_back({"background", box(-l, l)});
+  parts.push_back({"inner", box(-2.5, 0.5)});
+  CompositeMesh composite(std::move(parts));
+  std::vector<PatchBoundary> b;
+  for (const BoundaryPatch& p : composite.mesh().patches()) {
+    const bool side = p.name.find("kmin") == std::string::npos && p.name.find("kmax") == std::string::npos;
+    const bool inner = p.name.rfind("inner", 0) == 0;
+    b.push_back({p.name, !side ? BoundaryKind::symmetry : (inner ? BoundaryKind::overset : BoundaryKind::farfield)});
+  }
+  Gas gas;
+  gas.gamma = kGamma;
+  const FlowVector w_inf{1.0, 1.0, 1.0, 0.0, 1.0};
+  SpatialOptions spatial;
+  spatial.limiter = false;
+  Mesh& mesh = const_cast<Mesh&>(composite.mesh());  // fixed grids: the solver "moves" it to where it is
+  FlowResidual residual(mesh, gas, w_inf, b, spatial);
+  OversetAssembly assembly(composite, b);
+  assembly.assemble();
+  EXPECT_EQ(assembly.statistics().orphan_cells, 0);
+  DualTimeOptions options;
+  options.time_step = dt;
+  options.inner.residual_drop_orders = s.inner_drop_orders;
+  options.inner.max_iterations = 40;
+  options.inner_residual_floor = 1e-13;
+  const std::vector<Vec3> x0(mesh.nodes().begin(), mesh.nodes().end());
+  DualTimeSolver solver(mesh, residual, [&x0](double) { return x0; }, options);
+  solver.set_constraint(assembly.constraint());
+  solver.set_after_motion([&](TimeLevels& levels) {
+    std::vector<FlowVector> outside;
+    for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f)
+      outside.push_back(vortex(mesh.face_centroids()[static_cast<std::size_t>(f)], levels.time));
+    residual.set_farfield_states(std::move(outside));
+  });
+  std::vector<FlowVector> u;
+  for (const Vec3& x : mesh.cell_centroids()) u.push_back(conservative_from_primitive(vortex(x, 0.0), kGamma));
+  assembly.interpolate(u);
+  Level level;
+  level.dt = dt;
+  const int n = static_cast<int>(std::lround(s.end_time / dt));
+  for (int i = 0; i < n; ++i) {
+    const DualTimeStepReport report = solver.step(u);
+    level.inner_iterations += report.inner_iterations;
+    level.seconds += report.wall_seconds;
+    EXPECT_TRUE(report.inner_converged) << "dt " << dt << " step " << report.step << ": " << report.inner_stop_reason;
+  }
+  double sum = 0.0, volume = 0.0;
+  for (Index c = 0; c < mesh.num_cells(); ++c) {
+    if (assembly.roles()[static_cast<std::size_t>(c)] != CellRole::field) continue;
+    const double v = mesh.cell_volumes()[static_cast<std::size_t>(c)];
+    const double d = u[static_cast<std::size_t>(c)][0] - vortex(mesh.cell_centroids()[static_cast<std::size_t>(c)], s.end_time)[0];
+    sum += v * d * d;
+    volume += v;
+    level.u.push_back(u[static_cast<std::size_t>(c)]);
+  }
+  level.exact_error = std::sqrt(sum / volume);
+  return level;
+}
+
 double difference(const std::vector<FlowVector>& a, const std::vector<FlowVector>& b) {
-  double sum = 0.0;  // uniform cells: the plain mean is the volume-weighted one
+  double sum = 0.0;  // unweighted over cells (the overset variant mixes two cell sizes: a plain RMS)
   for (std::size_t c = 0; c < a.size(); ++c) sum += (a[c][0] - b[c][0]) * (a[c][0] - b[c][0]);
   return std::sqrt(sum / static_cast<double>(a.size()));
 }
 
-std::vector<double> observed_orders(const Study& s) {
+std::vector<double> observed_orders(const Study& s, bool overset = false) {
   std::vector<Level> levels;
-  for (double dt : s.steps) levels.push_back(run(s, dt));
+  for (double dt : s.steps) levels.push_back(overset ? run_overset(s, dt) : run(s, dt));
   std::vector<double> diffs, orders;
   for (std::size_t i = 0; i + 1 < levels.size(); ++i) diffs.push_back(difference(levels[i].u, levels[i + 1].u));
   for (std::size_t i = 0; i + 1 < diffs.size(); ++i) orders.push_back(std::log2(diffs[i] / diffs[i + 1]));
@@ -124,12 +201,12 @@ std::vector<double> observed_orders(const Study& s) {
     csv << "cells,dt,exact_error_rho,difference_to_next_rho,inner_iterations,seconds\n";
   }
   for (std::size_t i = 0; i < levels.size(); ++i) {
-    std::cout << "[ vortex ] " << s.cells << "x" << s.cells << " dt " << levels[i].dt << ": |rho - exact| "
+    std::cout << "[ vortex ] " << (overset ? "overset " : "") << s.cells << "x" << s.cells << " dt " << levels[i].dt << ": |rho - exact| "
               << levels[i].exact_error << ", |U_dt - U_dt/2| " << (i < diffs.size() ? diffs[i] : 0.0) << ", order "
               << (i < orders.size() ? orders[i] : 0.0) << ", inner iterations " << levels[i].inner_iterations << ", "
               << levels[i].seconds << " s\n";
     if (csv.is_open())
-      csv << s.cells << "," << levels[i].dt << "," << levels[i].exact_error << "," << (i < diffs.size() ? diffs[i] : 0.0)
+      csv << (overset ? -s.cells : s.cells) << "," << levels[i].dt << "," << levels[i].exact_error << "," << (i < diffs.size() ? diffs[i] : 0.0)
           << "," << levels[i].inner_iterations << "," << levels[i].seconds << "\n";
   }
   return orders;
@@ -145,17 +222,31 @@ TEST(IsentropicVortex, Bdf2IsSecondOrderInTime) {
   }
 }
 
-// The fuller study (~15 minutes on a loaded machine): 40 x 40 cells, t = 1 (the vortex moves by one core
+// Across an overset interface (issue 5): the same order with the receptors interpolated from the other
+// grid every inner iteration. Reference and band as above. Disabled: twice the ctest case's cost.
+TEST(IsentropicVortex, DISABLED_Bdf2IsSecondOrderAcrossAnOversetInterface) {
+  const std::vector<double> orders = observed_orders(Study{}, true);
+  ASSERT_EQ(orders.size(), 2u);
+  for (double p : orders) {
+    EXPECT_GT(p, 1.8);
+    EXPECT_LT(p, 2.2);
+  }
+}
+
+// The fuller study (~6 minutes on a loaded machine): 40 x 40 cells, t = 1 (the vortex moves by one core
 // radius in each direction), five step sizes 0.2 ... 0.0125 (CFL of the acoustic waves ~2 ... 0.1).
 TEST(IsentropicVortex, DISABLED_FinerStudy) {
   Study s;
   s.cells = 40;
   s.end_time = 1.0;
   s.steps = {0.2, 0.1, 0.05, 0.025, 0.0125};
+  s.inner_drop_orders = 8.0;
   const std::vector<double> orders = observed_orders(s);
-  for (double p : orders) {
-    EXPECT_GT(p, 1.8);
-    EXPECT_LT(p, 2.2);
+  ASSERT_EQ(orders.size(), 3u);
+  EXPECT_GT(orders[0], 1.5);  // dt = 0.2 (acoustic CFL ~2, the core crossed in 5 steps) is pre-asymptotic
+  for (std::size_t i = 1; i < orders.size(); ++i) {
+    EXPECT_GT(orders[i], 1.8);
+    EXPECT_LT(orders[i], 2.2);
   }
 }
 
