@@ -9,6 +9,7 @@
 #include "wingrock/fullorder/background_mesh.hpp"
 #include "wingrock/fullorder/block_mesh.hpp"
 #include "wingrock/fullorder/cgns_io.hpp"
+#include "wingrock/fullorder/composite_mesh.hpp"
 #include "wingrock/fullorder/convective_flux.hpp"
 #include "wingrock/fullorder/delta_wing_mesh.hpp"
 #include "wingrock/fullorder/tmr_flat_plate_mesh.hpp"
@@ -74,8 +75,10 @@ OptionTable make_table() {
   using T = OptionType;
   OptionTable t;
   // [mesh]
-  t.declare(opt("mesh.generator", T::choice, {}, "", "how the mesh is made: a built-in generator or a CGNS file", {},
-                kGenerators));
+  t.declare(optional_opt("mesh.generator", T::choice, "",
+                         "how the mesh is made: a built-in generator or a CGNS file (required unless the case has "
+                         "[component.<name>] tables)",
+                         {}, kGenerators));
   t.declare(opt("mesh.level", T::string, std::string("coarse"), "",
                 "grid level: coarse, medium, fine (delta_wing, background: cells double per level); tmr_flat_plate "
                 "also takes the TMR names 35x25, 69x49, 137x97, 273x193, 545x385 (coarse = 35x25, medium = 69x49, "
@@ -191,7 +194,7 @@ OptionTable make_table() {
   // [boundary.<patch>]
   t.declare(opt("boundary.*.kind", T::choice, {}, "",
                 "condition on the mesh patch <name>; built-in generators give defaults (docs/commands/solve.md)", {},
-                {"farfield", "slip_wall", "no_slip_wall", "symmetry"}));
+                {"farfield", "slip_wall", "no_slip_wall", "symmetry", "overset"}));
   // the required default is never used for a pattern: its tables are optional
   // [reference]
   t.declare(optional_opt("reference.area_m2", T::number, "m^2",
@@ -217,6 +220,7 @@ OptionTable make_table() {
   t.declare(opt("output.cgns", T::boolean, true, "", "write solution.cgns (volume and wall surface, for ParaView)"));
   t.declare(opt("output.progress_interval", T::integer, std::int64_t{10}, "",
                 "print a progress line every N iterations (and the last; --quiet silences it)", at_least(1)));
+  declare_unsteady_options(t);
   return t;
 }
 
@@ -383,7 +387,9 @@ mach = 0.5
       {"reference", "Reference quantities of the force and moment coefficients (fullorder/forces.hpp)."},
       {"output", "What `solve` writes into the output folder."},
   };
-  return intro + solve_case_options().markdown(sections);
+  std::map<std::string, std::string> all = sections;
+  add_unsteady_section_intros(all);
+  return intro + solve_case_options().markdown(all);
 }
 
 namespace {
@@ -391,11 +397,23 @@ namespace {
 // Maps the loaded options onto the library structs and checks what the types and bounds cannot.
 SolveCase finish_case(SolveCase c) {
   const ResolvedOptions& o = c.options;
-  c.generator = o.string("mesh.generator");
+  const bool components = !o.names_of("component.*.generator").empty();
+  if (components) {
+    for (const auto& [key, e] : o.entries())
+      if (e.line > 0 && key.rfind("mesh.", 0) == 0)
+        fail_key(c, key, "an overset case takes its grids from the [component.<name>] tables, not from [mesh]");
+    for (const auto& [generator, keys] : generator_keys())
+      for (const auto& key : keys) c.options.erase(key);
+    c.options.erase("mesh.level");
+  } else if (!o.has("mesh.generator")) {
+    throw UsageError(c.file.string() + ": missing required key 'mesh.generator' (choice: how the mesh is made: a "
+                     "built-in generator or a CGNS file; or [component.<name>] tables for an overset case)");
+  }
+  c.generator = components ? std::string("components") : o.string("mesh.generator");
   const auto& used = generator_keys();
   for (const auto& [generator, keys] : used)
     for (const auto& key : keys)
-      if (generator != c.generator && o.given(key) && !used.at(c.generator).count(key))
+      if (!components && generator != c.generator && o.given(key) && !used.at(c.generator).count(key))
         fail_key(c, key, "not used by mesh.generator = \"" + c.generator + "\" (used by " + [&] {
                    std::string names;
                    for (const auto& [g, k] : used)
@@ -404,7 +422,7 @@ SolveCase finish_case(SolveCase c) {
                  }() + ")");
   for (const auto& [generator, keys] : used)
     for (const auto& key : keys)
-      if (!used.at(c.generator).count(key) && c.options.has(key)) c.options.erase(key);  // defaults of other generators
+      if (!components && !used.at(c.generator).count(key) && c.options.has(key)) c.options.erase(key);  // other generators
   if (c.generator == "cgns" && !o.has("mesh.file"))
     fail_key(c, "mesh.generator", "generator 'cgns' needs mesh.file (the CGNS mesh, relative to the case file)");
 
@@ -467,6 +485,18 @@ SolveCase finish_case(SolveCase c) {
     chord = spec.root_chord;
   } else if (c.generator == "tmr_flat_plate") {
     area = 2.0 * o.number("mesh.span_m");
+  } else if (components) {  // the first delta_wing component's wing
+    for (const auto& name : o.names_of("component.*.generator"))
+      if (o.string("component." + name + ".generator") == "delta_wing") {
+        const std::string key = "component." + name + ".wing";
+        const std::string wing = o.has(key) ? o.string(key) : std::string("delta80_rounded");
+        const fo::DeltaWingSpec spec =
+            wing == "delta65" ? fo::delta65_spec() : fo::delta80_spec(wing == "delta80_sharp" ? "sharp" : "rounded");
+        area = spec.planform_area();
+        span = spec.span;
+        chord = spec.root_chord;
+        break;
+      }
   }
   if (!o.has("reference.area_m2")) c.options.set("reference.area_m2", area);
   if (!o.has("reference.span_m")) c.options.set("reference.span_m", span);
@@ -488,6 +518,7 @@ SolveCase finish_case(SolveCase c) {
   c.progress_interval = to_int(o.integer("output.progress_interval"));
   c.write_surface_csv = o.boolean("output.surface_csv");
   c.write_cgns = o.boolean("output.cgns");
+  finish_unsteady_case(c);
   return c;
 }
 
@@ -520,6 +551,11 @@ SolveCase load_solve_case(const std::filesystem::path& file) {
 
 fo::Mesh build_case_mesh(SolveCase& c) {
   const ResolvedOptions& o = c.options;
+  if (c.generator == "components") {  // the merged component meshes (unsteady_case.hpp)
+    std::vector<fo::ComponentMesh> parts;
+    for (auto& comp : build_unsteady_components(c)) parts.push_back({comp.name, std::move(comp.mesh)});
+    return fo::CompositeMesh(std::move(parts)).mesh();
+  }
   try {
     if (c.generator == "box" || c.generator == "channel") {
       const auto n = cells_of(c);
@@ -595,6 +631,10 @@ fo::Mesh build_case_mesh(SolveCase& c) {
 void resolve_boundaries(SolveCase& c, const fo::Mesh& mesh) {
   std::vector<std::string> patches;
   for (const auto& p : mesh.patches()) patches.push_back(p.name);
+  resolve_boundaries(c, patches);
+}
+
+void resolve_boundaries(SolveCase& c, const std::vector<std::string>& patches) {
   auto list = [&] {
     std::string names;
     for (const auto& p : patches) names += (names.empty() ? "" : ", ") + p;
@@ -616,7 +656,7 @@ void resolve_boundaries(SolveCase& c, const fo::Mesh& mesh) {
   for (const auto& patch : patches) {
     const std::string key = "boundary." + patch + ".kind";
     if (!c.options.has(key)) {
-      const std::string kind = default_kind(c, patch);
+      const std::string kind = c.generator == "components" ? default_component_kind(c, patch) : default_kind(c, patch);
       if (kind.empty())
         throw UsageError(c.file.string() + ": no boundary condition for mesh patch '" + patch + "': add [boundary." +
                          patch + "] with kind = farfield, slip_wall, no_slip_wall or symmetry (patches: " + list() + ")");

@@ -28,6 +28,7 @@
 #include "wingrock/fullorder/pseudo_time_solver.hpp"
 #include "wingrock/fullorder/turbulence_model.hpp"
 #include "wingrock/option_table.hpp"
+#include "wingrock/unsteady_case.hpp"
 
 namespace wingrock::cli {
 
@@ -53,7 +54,7 @@ struct SolveCase {
   std::filesystem::path directory; // relative paths in the case are relative to this
   ResolvedOptions options;         // every option, defaults included (mesh defaults added by resolve_boundaries)
 
-  std::string generator;           // mesh.generator
+  std::string generator;           // mesh.generator; "components" for an overset case ([component.<name>])
   fullorder::Gas gas;
   FreeStream free_stream;
   bool turbulent = false;          // model.equations = "rans"
@@ -70,6 +71,8 @@ struct SolveCase {
   int progress_interval = 10;      // iterations
   bool write_surface_csv = true;
   bool write_cgns = true;
+
+  UnsteadyCase unsteady;           // [time], [component.*], [motion.*], [overset] (unsteady_case.hpp)
 
   // The resolved case (TOML), stored in every output.
   std::string resolved_toml() const { return options.to_toml(); }
@@ -89,6 +92,8 @@ fullorder::Mesh build_case_mesh(SolveCase& c);
 // patch; records the defaults in c.options (so the resolved case names every patch's condition). Throws
 // UsageError for a patch with no condition (listing the patches) or a table naming no patch of the mesh.
 void resolve_boundaries(SolveCase& c, const fullorder::Mesh& mesh);
+// The same for a list of patch names (the composite patches "<component>/<patch>" of an overset case).
+void resolve_boundaries(SolveCase& c, const std::vector<std::string>& patches);
 
 // Indices of the wall patches (slip_wall, no_slip_wall) of c.boundaries: where forces are integrated.
 std::vector<std::size_t> wall_patches(const SolveCase& c);

@@ -21,6 +21,7 @@
 #include "wingrock/output_files.hpp"
 #include "wingrock/provenance.hpp"
 #include "wingrock/solve_case.hpp"
+#include "wingrock/unsteady_run.hpp"
 
 namespace wingrock::cli {
 
@@ -30,7 +31,8 @@ using nlohmann::json;
 
 CLI::App* add_solve_command(CLI::App& app, SolveSettings& s) {
   CLI::App* cmd = app.add_subcommand(
-      "solve", "Steady flow solution of a case file (docs/case-file.md): residuals, forces, surface data, checkpoints");
+      "solve", "Flow solution of a case file (docs/case-file.md): steady (residuals, forces, surface data, checkpoints) "
+               "or, with [time], unsteady on moving / overset grids (per-step histories, campaign record, snapshots)");
   cmd->add_option("CASE", s.case_file, "case file (TOML)");
   cmd->add_option("--out", s.out, "output folder (overrides output.directory of the case)");
   cmd->add_option("--json", s.json, "also write the summary (summary.json of the output folder) to this file");
@@ -136,8 +138,11 @@ std::vector<HistoryRow> read_history(const fs::path& path, int last_iteration) {
 // Keys that may change between a run and its resumption (more iterations, another output folder or
 // output choices); every other option must be equal.
 bool may_differ_on_resume(const std::string& key) {
-  return key == "solver.max_iterations" || key == "solver.residual_drop_orders" || key.rfind("output.", 0) == 0;
+  return key == "solver.max_iterations" || key == "solver.residual_drop_orders" || key == "time.steps" ||
+         key.rfind("output.", 0) == 0;
 }
+
+}  // namespace
 
 // Empty when the checkpoint's case is this case (up to may_differ_on_resume), else the first difference.
 std::string case_difference(const SolveCase& c, const std::string& checkpoint_case) {
@@ -172,6 +177,8 @@ std::string case_difference(const SolveCase& c, const std::string& checkpoint_ca
   return {};
 }
 
+namespace {
+
 std::string format_duration(double seconds) {
   char buffer[32];
   if (!std::isfinite(seconds)) return "?";
@@ -201,6 +208,7 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
   }
   check_output_folder(c.output_directory, s.out.empty() ? "output.directory" : "--out");
   if (!s.json.empty()) check_output_file(s.json, "--json");
+  if (c.unsteady.enabled) return run_unsteady_solve(s, context, c, t0);
   const fs::path dir = c.output_directory;
   const fs::path checkpoint_path = dir / "checkpoint.h5";
   if (s.resume && !fs::exists(checkpoint_path))

@@ -6,6 +6,8 @@
 // folder: case.toml (the resolved case), history.csv (residual per iteration), checkpoint.h5 (every
 // output.checkpoint_interval iterations and at the end; --resume continues from it and refuses one of
 // another case or mesh), surface.csv, solution.cgns and summary.json, every one carrying the resolved case.
+// A case with time.steps is unsteady (moving / overset grids, dual time, free roll): run_unsteady_solve of
+// unsteady_run.hpp, with its own outputs (per-step history, campaign record, snapshots).
 // Exit codes: 0 solved (converged or max_iterations reached; the JSON says which), 1 diverged or
 // interrupted (the last good state is written, the message says where), 2 bad input.
 

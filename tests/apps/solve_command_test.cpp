@@ -330,5 +330,5 @@ TEST(Solve, ShippedExamplesLoad) {
     ++count;
     EXPECT_NO_THROW(load_solve_case(file)) << file;
   }
-  EXPECT_EQ(count, 5);
+  EXPECT_EQ(count, 15);
 }
