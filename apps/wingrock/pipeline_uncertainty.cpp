@@ -216,17 +216,29 @@ UncertaintyResult propagate_uncertainty(const std::string& text, const std::stri
   const int n = static_cast<int>(cov.parameters.size());
   Eigen::VectorXd theta(n);
   for (int i = 0; i < n; ++i) theta[i] = cov.parameters[static_cast<std::size_t>(i)].value;
+  // Perturbed sets: the Hopf search in a window around the nominal one (full range when it finds none),
+  // the cycle released at the nominal amplitude (close to the cycle: a short run converges).
+  double hopf0 = kNaN, amp0 = kNaN;
   auto evaluate = [&](const Eigen::VectorXd& th, bool amplitude) {
     auto sys = system_from_text(model_with_parameters(text, cov, th));
-    const double h = hopf_alpha_deg(*sys, o.from_deg, o.to_deg);
-    const double a = amplitude ? cycle_amplitude_deg(*sys, o.amplitude_alpha_deg) : kNaN;
+    double h = kNaN;
+    if (std::isfinite(hopf0)) {
+      const double w = 0.05 * (o.to_deg - o.from_deg);
+      h = hopf_alpha_deg(*sys, std::max(o.from_deg, hopf0 - w), std::min(o.to_deg, hopf0 + w), 20);
+    }
+    if (!std::isfinite(h)) h = hopf_alpha_deg(*sys, o.from_deg, o.to_deg);
+    double a = kNaN;
+    if (amplitude) {
+      a = std::isfinite(amp0) ? cycle_amplitude_deg(*sys, o.amplitude_alpha_deg, amp0, 40.0) : kNaN;
+      if (!std::isfinite(a)) a = cycle_amplitude_deg(*sys, o.amplitude_alpha_deg);
+    }
     return std::pair<double, double>(h, a);
   };
   UncertaintyResult r;
   for (const auto& p : cov.parameters) r.parameter_labels.push_back("alpha " + format_number(p.alpha_deg) + ": " + p.name);
-  const auto nominal = evaluate(theta, true);
-  r.hopf_deg = nominal.first;
-  r.amplitude_deg = nominal.second;
+  const auto nominal = evaluate(theta, std::isfinite(o.amplitude_alpha_deg));
+  r.hopf_deg = hopf0 = nominal.first;
+  r.amplitude_deg = amp0 = nominal.second;
   r.hopf_gradient.assign(static_cast<std::size_t>(n), 0.0);
   r.amplitude_gradient.assign(static_cast<std::size_t>(n), 0.0);
   const bool with_amplitude = std::isfinite(r.amplitude_deg);

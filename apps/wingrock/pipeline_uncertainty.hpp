@@ -46,7 +46,7 @@ double cycle_amplitude_deg(const dynamics::RigSystem& system, double alpha_deg, 
 
 struct UncertaintyOptions {
   double from_deg = 15.0, to_deg = 35.0;
-  double amplitude_alpha_deg = 30.0;
+  double amplitude_alpha_deg = 30.0;  // NaN: no cycle amplitude
   double fd_relative_step = 0.1;  // x standard error
   int monte_carlo = 0;
   unsigned seed = 1;

@@ -1,0 +1,159 @@
+// wingrock run: the pipeline on the synthetic 80-deg campaign (examples/campaigns/delta80-synthetic, made
+// from examples/models/delta80-lag.toml by scripts/synthetic_campaign.py: that model is the independent
+// reference), stage caching, bad pipeline files naming the key, every figure embedded in report.html, the
+// generated docs/pipeline-file.md, and the linearised sigma against a Monte-Carlo sample.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "cli_test_support.hpp"
+#include "wingrock/pipeline_file.hpp"
+#include "wingrock/pipeline_uncertainty.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace wingrock::cli::testing;
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kSource = WINGROCK_SOURCE_DIR;
+
+std::string import_store(const TempDir& dir) {
+  const std::string store = dir / "synthetic.h5";
+  const RunResult r = run({"import", kSource + "/examples/campaigns/delta80-synthetic/manifest.toml", "--out", store});
+  EXPECT_EQ(r.code, 0) << r.err;
+  return store;
+}
+
+std::string pipeline_text(const std::string& store, double duration) {
+  return "[input]\nstore = \"" + store + "\"\n[bifurcate]\nfrom = 20.0\nto = 30.0\namplitude_alpha = 30.0\n"
+         "[predict]\nalpha = [28.0]\nphi0 = [5.0]\nduration = " + std::to_string(duration) + "\n"
+         "[basins]\nalpha = [27.0]\ngrid = 3\nduration = 20.0\n"
+         "[reference]\nfile = \"" + kSource + "/datasets/reference/seed-values.toml\"\n[report]\ndir = \"out\"\n";
+}
+
+TEST(RunCommand, PipelineFileReferenceIsGenerated) {
+  EXPECT_EQ(file_text(kSource + "/docs/pipeline-file.md"), wingrock::cli::pipeline_options_markdown())
+      << "docs/pipeline-file.md is stale: regenerate it with  wingrock run --list-options > docs/pipeline-file.md";
+}
+
+TEST(RunCommand, BadPipelineFilesNameTheKey) {
+  TempDir dir("run_bad");
+  struct Case {
+    std::string text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"[input]\nstore = \"x.h5\"\n[bifurcate]\nfrom = 20\ntoo = 30\n", "p.toml:5: unknown key 'bifurcate.too' (did you mean 'bifurcate.to'?)"},
+      {"[input]\nstore = \"x.h5\"\n[identify]\nfamily = \"lagg\"\n", "p.toml:4: key 'identify.family'"},
+      {"[input]\nstore = \"x.h5\"\n[bifurcate]\nfrom = 30\nto = 20\n", "key 'bifurcate.to': expected > bifurcate.from"},
+      {"[input]\nstore = \"x.h5\"\n[predict]\nalpha = [20, 25]\nphi0 = [5]\n", "key 'predict.phi0': expected one value per predict.alpha"},
+      {"[report]\ndir = \"r\"\n", "give exactly one of 'input.store' and 'input.campaign'"},
+      {"[input]\nstore = \"missing.h5\"\n", "key 'input.store': file"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = dir.write("p.toml", c.text);
+    const RunResult r = run({"run", path});
+    EXPECT_EQ(r.code, 2) << c.text;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << r.err;
+  }
+}
+
+// The whole pipeline, then caching: a rerun skips every stage; a changed prediction reruns only that stage.
+TEST(RunCommand, SyntheticCampaignEndToEnd) {
+  TempDir dir("run_e2e");
+  const std::string store = import_store(dir);
+  const std::string pipeline = dir.write("pipeline.toml", pipeline_text(store, 30.0));
+  RunResult r = run({"run", pipeline, "--json", dir / "s.json", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json s = read_json(dir / "s.json");
+  for (const auto& st : s["stages"]) EXPECT_EQ(st["status"], "ran") << st;
+
+  // The nominal Hopf alpha of the pipeline's own search equals `wingrock bifurcate`'s on the same model
+  // (independent algorithm: arclength continuation with test functions) to 1e-4 deg.
+  const double hopf = s["hopf_alpha_deg"].get<double>(), sigma = s["hopf_sigma_deg"].get<double>();
+  ASSERT_FALSE(s["hopf_points"].empty());
+  EXPECT_NEAR(hopf, s["hopf_points"][0]["alpha"].get<double>(), 1e-4);
+  EXPECT_GT(sigma, 0.0);
+  EXPECT_LT(sigma, 0.2);
+
+  // Reference: the model the data were generated from (its Hopf point by wingrock bifurcate, 26.03 deg).
+  r = run({"bifurcate", kSource + "/examples/models/delta80-lag.toml", "--from", "20", "--to", "30", "--no-cycles",
+           "--json", dir / "truth.json", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double truth = read_json(dir / "truth.json")["special_points"][0]["alpha"].get<double>();
+  EXPECT_NEAR(truth, 26.0276, 1e-3);
+  // MEASURED: identified 25.226 +- 0.018 deg vs 26.028: 0.80 deg = 45 sigma. The parameters' covariance
+  // does not cover the model-form error: the identified static table has nodes every 5 deg (the static
+  // sweep's points) and its PCHIP slope at phi = 0 is 0.0584/rad, the generating table's (10-deg nodes)
+  // 0.0562/rad. The test bounds the bias (1 deg) instead of asserting "within sigma" (not met, reported).
+  EXPECT_NEAR(hopf, truth, 1.0);
+  EXPECT_LT(hopf, truth);  // steeper identified slope -> earlier onset, the sign the bias explanation predicts
+
+  // The cycle amplitude at alpha 30: the reference model's 24.4 deg (its model-file comment), within 1 deg.
+  EXPECT_NEAR(s["amplitude_deg"].get<double>(), 24.4, 1.0);
+  EXPECT_GT(s["amplitude_sigma_deg"].get<double>(), 0.0);
+
+  // Every figure embedded as a non-empty PNG data URI.
+  const std::string html = file_text(dir.path() / "out" / "report.html");
+  const std::regex img("<img alt=\"[^\"]*\" src=\"data:image/png;base64,([A-Za-z0-9+/=]*)\">");
+  int images = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator(); ++it) {
+    EXPECT_GT((*it)[1].length(), 1000) << "figure " << images;
+    EXPECT_EQ((*it)[1].str().substr(0, 8), "iVBORw0K");  // base64 of the PNG signature
+    ++images;
+  }
+  const int expected = 5 + 1 + 1;  // static, derivatives, loops, diagram, band; one prediction; one basin map
+  EXPECT_EQ(images, expected);
+  EXPECT_EQ(s["figures_missing"].get<int>(), 0);
+  EXPECT_NE(html.find("no free-to-roll records"), std::string::npos);  // the store has no CFD free records
+  EXPECT_NE(html.find("not computed by wingrock"), std::string::npos);
+  EXPECT_NE(html.find("[bifurcate]"), std::string::npos);  // the resolved pipeline file
+
+  r = run({"run", pipeline, "--json", dir / "s2.json", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& st : read_json(dir / "s2.json")["stages"]) EXPECT_EQ(st["status"], "cached") << st;
+  EXPECT_EQ(read_json(dir / "s2.json")["hopf_alpha_deg"], s["hopf_alpha_deg"]);
+
+  dir.write("pipeline.toml", pipeline_text(store, 20.0));
+  r = run({"run", pipeline, "--json", dir / "s3.json", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::map<std::string, std::string> status;
+  for (const auto& st : read_json(dir / "s3.json")["stages"]) status[st["name"]] = st["status"];
+  EXPECT_EQ(status["derivatives"], "cached");
+  EXPECT_EQ(status["identify"], "cached");
+  EXPECT_EQ(status["bifurcate"], "cached");
+  EXPECT_EQ(status["predict"], "ran");
+}
+
+// Linearised sigma (central differences, g^T Sigma g) against a Monte-Carlo sample of the covariance.
+TEST(PipelineUncertainty, LinearisedSigmaMatchesMonteCarlo) {
+  TempDir dir("run_mc");
+  const std::string store = import_store(dir);
+  RunResult r = run({"identify", store, "--model", "lag", "--out", dir / "lag.toml", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  wingrock::cli::UncertaintyOptions o;
+  o.from_deg = 20.0;
+  o.to_deg = 30.0;
+  o.amplitude_alpha_deg = std::nan("");  // no cycle amplitude (Hopf only keeps this test short)
+  o.monte_carlo = 80;
+  o.seed = 7;
+  const auto u = wingrock::cli::propagate_uncertainty(file_text(dir / "lag.toml"), dir / "lag.toml", o);
+  ASSERT_TRUE(std::isfinite(u.hopf_sigma_deg));
+  // 80 samples: the sample std has a relative standard error 1/sqrt(2 x 79) = 8 %; 35 % is > 4 of those,
+  // leaving room for the curvature the linearisation ignores. Mean within 3 sigma/sqrt(80) + the same.
+  EXPECT_NEAR(u.mc_hopf_std / u.hopf_sigma_deg, 1.0, 0.35);
+  EXPECT_NEAR(u.mc_hopf_mean, u.hopf_deg, 3 * u.hopf_sigma_deg / std::sqrt(80.0) + 0.35 * u.hopf_sigma_deg);
+}
+
+}  // namespace
