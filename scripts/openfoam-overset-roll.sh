@@ -7,6 +7,7 @@
 #       [--steps-per-cycle 100] [--cycles 2] [--steps N] [--procs 1] [--outer 3] [--relax 0.3,0.7] [--ddt backward]
 #       [--method inverseDistance] [--extent UP,DOWN,LAT,VERT] [--background "EXPORTER ARGS"]
 #       [--search-box "X0 Y0 Z0) (X1 Y1 Z1"] [--move-steps 10] [--startup 20] [--incompressible]
+#       [--wall-limit SECONDS]
 #       [--prepare-only]
 #
 # Case (agreed with the wingrock unsteady example examples/fullorder/delta80-forced-roll-openfoam-match,
@@ -67,6 +68,7 @@ move_steps=10
 prepare_only=0
 startup=20
 incompressible=0
+wall_limit=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -88,6 +90,7 @@ while [ $# -gt 0 ]; do
     --prepare-only) prepare_only=1; shift ;;
     --startup) startup="$2"; shift 2 ;;
     --incompressible) incompressible=1; shift ;;
+    --wall-limit) wall_limit="$2"; shift 2 ;;
     *) echo "openfoam-overset-roll: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
@@ -253,11 +256,22 @@ if [ "$move_steps" -gt 0 ]; then
 fi
 
 start=$(date +%s.%N)
+# --wall-limit S stops the solver after S seconds (timeout's exit status 124) and post-processes the steps
+# it made: the per-step costs are then what the run measured.
+limit=()
+[ "$wall_limit" = 0 ] || limit=(timeout "$wall_limit")
+status=0
 if [ "$procs" -gt 1 ]; then
   decomposePar > log.decomposePar 2>&1 || { echo "openfoam-overset-roll: decomposePar failed, see $case_dir/log.decomposePar" >&2; exit 1; }
-  nice -n 10 mpirun -np "$procs" --oversubscribe "$solver" -parallel > "log.$solver" 2>&1 || { echo "openfoam-overset-roll: $solver failed, see $case_dir/log.$solver" >&2; exit 1; }
+  "${limit[@]}" nice -n 10 mpirun -np "$procs" --oversubscribe "$solver" -parallel > "log.$solver" 2>&1 || status=$?
 else
-  nice -n 10 "$solver" > "log.$solver" 2>&1 || { echo "openfoam-overset-roll: $solver failed, see $case_dir/log.$solver" >&2; exit 1; }
+  "${limit[@]}" nice -n 10 "$solver" > "log.$solver" 2>&1 || status=$?
+fi
+if [ "$status" = 124 ]; then
+  echo "openfoam-overset-roll: $solver stopped after --wall-limit $wall_limit s; post-processing the steps it made"
+elif [ "$status" != 0 ]; then
+  echo "openfoam-overset-roll: $solver failed (exit $status), see $case_dir/log.$solver" >&2
+  exit 1
 fi
 end=$(date +%s.%N)
 python3 "$templates/postprocess.py" summary "$case_dir" --log "log.$solver" --cells "$cells" --period "$period" \

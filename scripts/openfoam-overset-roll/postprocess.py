@@ -181,6 +181,7 @@ def plot(a):
     import matplotlib.pyplot as plt
     labels = a.labels.split(",") if a.labels else a.csv
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
+    first = None
     for name, label in zip(a.csv, labels):
         t, phi, cl, lift = [], [], [], []
         with open(name) as f:
@@ -188,13 +189,14 @@ def plot(a):
             for line in f:
                 v = [float(x) for x in line.split(",")]
                 t.append(v[0]); phi.append(v[1]); cl.append(v[2]); lift.append(v[3] if len(v) > 3 else math.nan)
+        first = first or (t, phi)
         ax1.plot(t, cl, label=label)
         ax2.plot(t, lift, label=label)
         n = len(t)
         ax3.plot(phi[n // 2:], cl[n // 2:], label=label)
     twin = ax1.twinx()
-    twin.plot(t, phi, "k:", lw=1)
-    twin.set_ylabel("phi [deg] (dotted)")
+    twin.plot(first[0], first[1], "k:", lw=1)
+    twin.set_ylabel("phi [deg] (dotted, first run)")
     ax1.set_xlabel("t [s]"); ax1.set_ylabel("Cl"); ax1.grid(True); ax1.legend(loc="upper left")
     ax2.set_xlabel("t [s]"); ax2.set_ylabel("CL"); ax2.grid(True)
     if a.cl_ref is not None:
