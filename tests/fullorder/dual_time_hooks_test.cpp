@@ -7,6 +7,7 @@
 
 #include "wingrock/fullorder/block_mesh.hpp"
 #include "wingrock/fullorder/pseudo_time_solver.hpp"
+#include "wingrock/fullorder/turbulence_model.hpp"
 
 namespace wingrock::fullorder {
 namespace {
@@ -209,6 +210,38 @@ TEST(Constraint, FixedCellsKeepTheirImposedStatesExactly) {
   for (std::size_t c = 0; c < u.size(); ++c)
     if (!fixed[c]) moved = std::max(moved, std::abs(u[c][0] - u_inf[0]) / u_inf[0]);
   EXPECT_GT(moved, 1e-4);
+}
+
+// The SA time term (URANS): air at rest in a box of symmetry planes (no walls, no vorticity), so the model's
+// own residual vanishes for any uniform nu_tilde and R = a (nu - nu*) with a = V/dt, s = a nu*. Reference:
+// the implicit steps drive nu_tilde to nu* (1.5 x the far-field value) in every cell; tolerance 1e-10
+// relative; and the residual norm at nu* is ~0 (1e-12 of its value at the start).
+TEST(TurbulenceTimeTerm, DrivesTheModelToTheBdfTarget) {
+  BlockMeshSpec spec;
+  spec.ni = spec.nj = spec.nk = 3;
+  const Mesh mesh = block_mesh(spec);
+  SpatialOptions options;
+  options.model = FlowModel::navier_stokes;
+  const FlowVector rest{1.225, 0.0, 0.0, 0.0, 101325.0};
+  FlowResidual flow(mesh, kGas, rest, all(BoundaryKind::symmetry), options);
+  const std::vector<FlowVector> u(static_cast<std::size_t>(mesh.num_cells()), conservative_from_primitive(rest, kGas.gamma));
+  std::vector<FlowVector> r(u.size());
+  flow.evaluate(u, r);
+  std::unique_ptr<TurbulenceModel> sa = make_turbulence_model("sa", flow);
+  const double target = 1.5 * sa->state()[0];
+  const double dt = 1e-3;
+  std::vector<double> a, src;
+  for (double v : mesh.cell_volumes()) {
+    a.push_back(v / dt);
+    src.push_back(v / dt * target);
+  }
+  sa->set_time_term(a, src);
+  const double start = sa->residual_norm();
+  for (int i = 0; i < 5; ++i) sa->implicit_step(1e6);
+  for (double nu : sa->state()) EXPECT_NEAR(nu, target, 1e-10 * target);
+  EXPECT_LT(sa->residual_norm(), 1e-12 * start);
+  EXPECT_GT(start, 0.0);
+  EXPECT_THROW(sa->set_time_term(std::vector<double>(2, 1.0), std::vector<double>(2, 1.0)), std::invalid_argument);
 }
 
 TEST(Constraint, WrongSizesAndAMissingCallbackAreRejected) {
