@@ -84,6 +84,8 @@ class MovingFreeStream : public ::testing::TestWithParam<Case> {};
 // Free-stream preservation on a moving mesh: with the GCL normal speeds, R*(U_inf) = U_inf (GCL defect) = 0
 // in every cell, so a uniform flow stays uniform. Reference: U_inf; tolerance 1e-12 of the conservative
 // scales (rho, rho c, rho c^2) after 100 BDF2 steps (issue-5 acceptance). Second-order Roe, limiter on.
+// With the floor every step finds R*(U^n) at round-off (printed: max |R*(U_inf)|) and runs no inner
+// iteration; a GCL violation would put R* far above the floor (next test) and make the state drift.
 TEST_P(MovingFreeStream, UniformFlowStaysUniformFor100Steps) {
   Mesh mesh = distorted_mesh(GetParam().shape, 3, 4, 4, 3);
   const std::vector<Vec3> x0(mesh.nodes().begin(), mesh.nodes().end());
