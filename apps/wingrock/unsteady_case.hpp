@@ -6,8 +6,8 @@
 // A case is unsteady when time.steps is given. Its grid is either the single [mesh] (moved rigidly by the
 // motion node mesh.motion, or fixed) or the [component.<name>] tables (overset: the first component in
 // the file is the background, the others lie inside it; each is attached to a motion node by
-// component.<name>.motion). Composite patch names are "<component>/<patch>"; boundary tables for them
-// are [boundary."<component>/<patch>"]. Defaults: walls slip/no-slip, the far field of the first
+// component.<name>.motion). Composite patch names are "<component>:<patch>"; boundary tables for them
+// are [boundary."<component>:<patch>"]. Defaults: walls slip/no-slip, the far field of the first
 // component farfield, the outer boundary of every other component overset.
 //
 // Errors are UsageError naming the file, line and key: a component outside the background (found by the
@@ -64,7 +64,7 @@ void finish_unsteady_case(SolveCase& c);
 std::vector<fullorder::UnsteadyComponent> build_unsteady_components(SolveCase& c);
 // The composite patch names of the components (for resolve_boundaries), in composite order.
 std::vector<std::string> composite_patch_names(const std::vector<fullorder::UnsteadyComponent>& components);
-// Default condition of a composite patch "<component>/<patch>" (empty: none).
+// Default condition of a composite patch "<component>:<patch>" (empty: none).
 std::string default_component_kind(const SolveCase& c, const std::string& patch);
 
 // The motion tree of the case. Throws UsageError naming the key (loops, unknown parents, free motion

@@ -206,7 +206,7 @@ void write_campaign_record(const fs::path& path, const ds::Record& record) {
   ds::write_campaign(path, campaign);
 }
 
-// The composite mesh with CGNS-safe patch names: '/' separates CGNS node paths, so "wing/farfield"
+// The composite mesh with plain patch names (letters, digits, '_'; safe in every CGNS reader): "wing:farfield"
 // becomes "wing_farfield" (same cells in the same order, so cell fields apply unchanged).
 fo::Mesh cgns_named_mesh(const fo::Mesh& mesh) {
   fo::MeshBuilder builder(std::vector<fo::Vec3>(mesh.nodes().begin(), mesh.nodes().end()));

@@ -41,7 +41,7 @@ fo::Mesh box(int n, Vec3 lo, Vec3 hi) {
 
 std::vector<fo::PatchBoundary> box_boundaries(const std::string& component, fo::BoundaryKind kind) {
   std::vector<fo::PatchBoundary> b;
-  for (const char* p : {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"}) b.push_back({component + "/" + p, kind});
+  for (const char* p : {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"}) b.push_back({fo::CompositeMesh::patch_name(component, p), kind});
   return b;
 }
 
@@ -206,9 +206,9 @@ std::unique_ptr<fo::UnsteadySimulation> channel_run(int steps) {
   };
   std::vector<fo::UnsteadyComponent> comps;
   comps.push_back({"mesh", fo::block_mesh(s), "wing"});
-  std::vector<fo::PatchBoundary> b = {{"mesh/inlet"}, {"mesh/outlet"}, {"mesh/side_minus", fo::BoundaryKind::symmetry},
-                                      {"mesh/side_plus", fo::BoundaryKind::symmetry}, {"mesh/lower", fo::BoundaryKind::slip_wall},
-                                      {"mesh/upper", fo::BoundaryKind::slip_wall}};
+  std::vector<fo::PatchBoundary> b = {{fo::CompositeMesh::patch_name("mesh", "inlet")}, {fo::CompositeMesh::patch_name("mesh", "outlet")}, {fo::CompositeMesh::patch_name("mesh", "side_minus"), fo::BoundaryKind::symmetry},
+                                      {fo::CompositeMesh::patch_name("mesh", "side_plus"), fo::BoundaryKind::symmetry}, {fo::CompositeMesh::patch_name("mesh", "lower"), fo::BoundaryKind::slip_wall},
+                                      {fo::CompositeMesh::patch_name("mesh", "upper"), fo::BoundaryKind::slip_wall}};
   fo::MotionNodeSpec node;
   node.name = "wing";
   node.axis_direction = {-1.0, 0.0, 0.0};
@@ -226,7 +226,7 @@ std::unique_ptr<fo::UnsteadySimulation> channel_run(int steps) {
   o.reference.area = 3.0;
   o.reference.span = 0.6;
   o.reference.chord = 3.0;
-  const fo::Vec3 e = fo::free_stream_direction(0.0, 0.0);
+  const fo::Vec3 e = fo::free_stream_direction(5.0 * kDeg, 0.0);
   const double rho = 1.2, p = 1e5, V = 0.4 * std::sqrt(1.4 * p / rho);
   return std::make_unique<fo::UnsteadySimulation>(std::move(comps), b, fo::MotionTree({node}), gas,
                                                   fo::FlowVector{rho, V * e[0], V * e[1], V * e[2], p}, fo::SpatialOptions{}, o);

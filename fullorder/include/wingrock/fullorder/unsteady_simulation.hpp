@@ -55,7 +55,7 @@
 namespace wingrock::fullorder {
 
 struct UnsteadyComponent {
-  std::string name;         // composite component name (patches become "<name>/<patch>")
+  std::string name;         // composite component name (patches become "<name>:<patch>")
   Mesh mesh;                // in the component's reference frame
   std::string motion_node;  // node of the motion tree; "" = fixed in the background frame
 };
@@ -112,7 +112,7 @@ struct UnsteadySimulationState {
 class UnsteadySimulation {
  public:
   // `boundaries`: one condition per patch of the composite mesh, by the composite's patch names
-  // ("<component>/<patch>"); the outer boundary of a near-body component is BoundaryKind::overset.
+  // ("<component>:<patch>"); the outer boundary of a near-body component is BoundaryKind::overset.
   // Throws std::invalid_argument naming the option / component / node for invalid options, a component
   // attached to an unknown node, or boundaries that do not match the patches; MotionError from the
   // tree; OversetError from the first assembly (e.g. a component outside the background).
