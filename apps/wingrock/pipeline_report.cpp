@@ -86,7 +86,8 @@ ReportOutput write_report(const ReportInput& in, const std::filesystem::path& ht
 
   h << "<h2>Headline numbers</h2>\n<table><tr><th>quantity</th><th>value</th><th>1 sigma (linearised)</th>"
        "<th>Monte-Carlo mean</th><th>Monte-Carlo std</th></tr>\n";
-  const nlohmann::json mc = u.contains("monte_carlo") ? u["monte_carlo"] : nlohmann::json::object();
+  const bool sampled = u.contains("monte_carlo") && u["monte_carlo"].value("samples", 0) > 0;
+  const nlohmann::json mc = sampled ? u["monte_carlo"] : nlohmann::json::object();  // not sampled: dashes
   h << "<tr><td class=l>Hopf alpha of phi = 0 (deg)</td><td>" << num(u, "hopf_alpha_deg", 6) << "</td><td>"
     << num(u, "hopf_sigma_deg", 3) << "</td><td>" << num(mc, "hopf_mean_deg", 6) << "</td><td>" << num(mc, "hopf_std_deg", 3)
     << "</td></tr>\n";

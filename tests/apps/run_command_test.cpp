@@ -6,7 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <algorithm>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -106,13 +106,19 @@ TEST(RunCommand, SyntheticCampaignEndToEnd) {
 
   // Every figure embedded as a non-empty PNG data URI.
   const std::string html = file_text(dir.path() / "out" / "report.html");
-  const std::regex img("<img alt=\"[^\"]*\" src=\"data:image/png;base64,([A-Za-z0-9+/=]*)\">");
+  // (a plain scan: std::regex recurses per character and overflows the stack on 100 kB URIs)
   int images = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator(); ++it) {
-    EXPECT_GT((*it)[1].length(), 1000) << "figure " << images;
-    EXPECT_EQ((*it)[1].str().substr(0, 8), "iVBORw0K");  // base64 of the PNG signature
+  const std::string marker = "src=\"data:image/png;base64,";
+  for (std::size_t at = html.find(marker); at != std::string::npos; at = html.find(marker, at + 1)) {
+    const std::size_t begin = at + marker.size(), end = html.find('"', begin);
+    ASSERT_NE(end, std::string::npos);
+    EXPECT_GT(end - begin, 1000u) << "figure " << images;
+    EXPECT_EQ(html.substr(begin, 8), "iVBORw0K");  // base64 of the PNG signature
     ++images;
   }
+  int img_tags = 0;
+  for (std::size_t at = html.find("<img"); at != std::string::npos; at = html.find("<img", at + 1)) ++img_tags;
+  EXPECT_EQ(img_tags, images);  // every <img> is a PNG data URI
   const int expected = 5 + 1 + 1;  // static, derivatives, loops, diagram, band; one prediction; one basin map
   EXPECT_EQ(images, expected);
   EXPECT_EQ(s["figures_missing"].get<int>(), 0);
@@ -122,14 +128,16 @@ TEST(RunCommand, SyntheticCampaignEndToEnd) {
 
   r = run({"run", pipeline, "--json", dir / "s2.json", "-q"});
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const auto& st : read_json(dir / "s2.json")["stages"]) EXPECT_EQ(st["status"], "cached") << st;
+  const nlohmann::json s2 = read_json(dir / "s2.json");
+  for (const auto& st : s2["stages"]) EXPECT_EQ(st["status"], "cached") << st;
   EXPECT_EQ(read_json(dir / "s2.json")["hopf_alpha_deg"], s["hopf_alpha_deg"]);
 
   dir.write("pipeline.toml", pipeline_text(store, 20.0));
   r = run({"run", pipeline, "--json", dir / "s3.json", "-q"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::map<std::string, std::string> status;
-  for (const auto& st : read_json(dir / "s3.json")["stages"]) status[st["name"]] = st["status"];
+  const nlohmann::json s3 = read_json(dir / "s3.json");
+  for (const auto& st : s3["stages"]) status[st["name"].get<std::string>()] = st["status"].get<std::string>();
   EXPECT_EQ(status["derivatives"], "cached");
   EXPECT_EQ(status["identify"], "cached");
   EXPECT_EQ(status["bifurcate"], "cached");
