@@ -9,7 +9,13 @@
 //   static   theta_deg x phi_deg: a steady solve of the wing at sting pitch theta rolled by phi, posed
 //            through the free stream (docs/conventions.md: tan alpha = tan theta cos phi,
 //            sin beta = sin theta sin phi) — exact for a rolled rigid wing in a uniform stream.
-// (forced, rotary and free sets follow with the unsteady solver.)
+//   forced   theta_deg x phi0_deg x amplitude_deg x frequency_Hz: the base case's motion node `node` gets
+//            the fourier law phi = phi0 + amplitude sin(2 pi f t), cycles x steps_per_cycle steps;
+//   free     theta_deg x phi0_deg: the node becomes free_roll released at phi0 (inertia, friction,
+//            coupling from the set), for duration_s (or the base case's steps);
+//   rotary   theta_deg x omega_hat: constant_rate about the free-stream direction at Omega b / (2 V).
+// The unsteady kinds need an unsteady base case ([time], [motion.<node>]; set.<name>.base_case may name
+// another one than campaign.base_case); the node keeps its parent, axis and origin, its law is replaced.
 
 #include <filesystem>
 #include <string>

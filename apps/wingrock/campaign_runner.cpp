@@ -63,6 +63,14 @@ CaseRunner solve_case_runner(const CommandContext& context) {
     if (code != 0 || !summary.is_object())
       throw std::runtime_error("the solve exited with code " + std::to_string(code) +
                                (summary.is_object() ? " (" + summary.value("stop_reason", std::string("?")) + ")" : ""));
+    if (c.kind != "static") {
+      // The unsteady solve wrote its record (named after the case) into its campaign file.
+      const fs::path store = case_dir / "solve" / "campaign.h5";
+      const datasets::Campaign written = datasets::read_campaign(store);
+      const datasets::Record* record = written.find(c.name);
+      if (!record) throw std::runtime_error(store.string() + " holds no record '" + c.name + "'");
+      return std::vector<datasets::Record>{*record};
+    }
     const SolveCase sc = load_solve_case(s.case_file);
     datasets::Record r;
     r.name = c.name;

@@ -34,7 +34,8 @@ namespace wingrock::cli {
 using CaseRunner = std::function<std::vector<datasets::Record>(const CampaignCase& c,
                                                                const std::filesystem::path& case_dir, bool resume)>;
 
-// The runner of `wingrock solve` cases (static sets: one static point per case).
+// The runner of `wingrock solve` cases: a static case gives one static point (the store joins the points
+// of a sweep); an unsteady case gives the record its solve wrote (forced, free, rotary).
 CaseRunner solve_case_runner(const CommandContext& context);
 
 struct CampaignRunSummary {

@@ -89,6 +89,29 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// An unsteady base case: the channel of kBase rolling about x through its centre (law replaced by the sets).
+const char* kRollingBase = R"([mesh]
+generator = "channel"
+cells = [12, 1, 4]
+motion = "wing"
+
+[motion.wing]
+law = "fixed"
+origin_m = [1.5, 0.05, 0.5]
+
+[flow]
+mach = 0.4
+
+[time]
+steps = 4
+time_step_s = 0.02
+inner_iterations = 6
+
+[output]
+checkpoint_interval = 2
+cgns = false
+)";
+
 }  // namespace
 
 TEST(CampaignPlan, ExpandsSetsIntoNamedCasesWithTheRolledWingPosedExactly) {
@@ -104,6 +127,51 @@ TEST(CampaignPlan, ExpandsSetsIntoNamedCasesWithTheRolledWingPosedExactly) {
   EXPECT_NEAR(std::sin(c.free_stream.beta), std::sin(4.0 * kDeg) * std::sin(30.0 * kDeg), 1e-14);
   // The rest of the base case is kept.
   EXPECT_NEAR(c.free_stream.mach, 0.5, 1e-15);
+}
+
+TEST(CampaignCommand, ForcedAndFreeSetsRunTheUnsteadySolverIntoTheStore) {
+  TempDir dir("campaign_unsteady");
+  dir.write("rolling.toml", kRollingBase);
+  const std::string file = dir.write("c.toml", R"([campaign]
+base_case = "rolling.toml"
+
+[set.osc]
+kind = "forced"
+theta_deg = [5.0]
+phi0_deg = [0.0]
+amplitude_deg = [10.0]
+frequency_Hz = [5.0]
+cycles = 0.5
+steps_per_cycle = 8
+
+[set.release]
+kind = "free"
+theta_deg = [5.0]
+phi0_deg = [10.0]
+inertia_kg_m2 = 0.05
+time_step_s = 0.02
+duration_s = 0.08
+)");
+  const CampaignPlan plan = load_campaign(file);
+  ASSERT_EQ(plan.cases.size(), 2u);
+  EXPECT_EQ(plan.cases[0].name, "forced_osc_a5_p0_d10_f5");
+  EXPECT_EQ(plan.cases[1].name, "free_release_a5_p10");
+  const RunResult r = run({"--quiet", "campaign", file});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const ds::Campaign store = ds::read_campaign(dir.path() / "campaign" / "campaign.h5");
+  const ds::Record* forced = store.find("forced_osc_a5_p0_d10_f5");
+  const ds::Record* free = store.find("free_release_a5_p10");
+  ASSERT_TRUE(forced && free);
+  EXPECT_EQ(forced->kind, ds::RecordKind::forced);
+  ASSERT_TRUE(forced->forced.has_value());
+  // The prescribed motion, exactly: phi(t) = 10 deg sin(2 pi 5 t) at t = n dt, dt = 1 / (5 * 8) s.
+  ASSERT_EQ(forced->size(), 4u);
+  for (std::size_t i = 0; i < forced->size(); ++i)
+    EXPECT_NEAR(forced->column("phi")[i], 10.0 * kDeg * std::sin(2.0 * 3.14159265358979323846 * 5.0 * forced->column("t")[i]), 1e-12);
+  EXPECT_NEAR(forced->conditions.alpha, 5.0 * kDeg, 1e-15);
+  EXPECT_EQ(free->kind, ds::RecordKind::free);
+  ASSERT_EQ(free->size(), 4u);  // duration 0.08 s / 0.02 s
+  EXPECT_NEAR(free->conditions.inertia, 0.05, 1e-15);
 }
 
 TEST(CampaignPlan, BadFilesNameTheKey) {
@@ -125,6 +193,11 @@ TEST(CampaignPlan, BadFilesNameTheKey) {
   EXPECT_NE(twice.find("listed twice"), std::string::npos) << twice;
   const std::string kind = error_of("[campaign]\nbase_case = \"base.toml\"\n[set.s]\nkind = \"statik\"\ntheta_deg = [1.0]\nphi_deg = [2.0]\n");
   EXPECT_NE(kind.find("set.s.kind"), std::string::npos) << kind;
+  // A key of another kind, and an unsteady set on a steady base case.
+  const std::string other = error_of("[campaign]\nbase_case = \"base.toml\"\n[set.s]\nkind = \"static\"\ntheta_deg = [1.0]\nphi_deg = [2.0]\nomega_hat = [0.05]\n");
+  EXPECT_NE(other.find("c.toml:7: key 'set.s.omega_hat': not used by static sets"), std::string::npos) << other;
+  const std::string steady = error_of("[campaign]\nbase_case = \"base.toml\"\n[set.s]\nkind = \"forced\"\ntheta_deg = [1.0]\nphi0_deg = [0.0]\namplitude_deg = [5.0]\nfrequency_Hz = [1.0]\n");
+  EXPECT_NE(steady.find("needs an unsteady base case"), std::string::npos) << steady;
 }
 
 TEST(CampaignCommand, RunsSkipsCompleteCasesAndJoinsStaticSweeps) {
