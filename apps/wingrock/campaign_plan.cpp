@@ -18,56 +18,37 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-OptionSpec spec(std::string key, OptionType type, OptionValue def, std::string unit, std::string help,
-                OptionBounds bounds = {}, std::vector<std::string> choices = {}) {
-  OptionSpec s;
-  s.key = std::move(key);
-  s.type = type;
-  s.default_value = std::move(def);
-  s.unit = std::move(unit);
-  s.help = std::move(help);
-  s.bounds = bounds;
-  s.choices = std::move(choices);
-  return s;
-}
-
-OptionSpec optional_spec(std::string key, OptionType type, std::string unit, std::string help, OptionBounds bounds = {}) {
-  OptionSpec s = spec(std::move(key), type, {}, std::move(unit), std::move(help), bounds);
-  s.optional = true;
-  return s;
-}
-
 OptionTable make_table() {
   using T = OptionType;
   OptionTable t;
-  t.declare(spec("campaign.description", T::string, std::string(), "", "what the campaign is for (stored in the campaign store)"));
-  t.declare(spec("campaign.base_case", T::string, {}, "",
+  t.declare(option_spec("campaign.description", T::string, std::string(), "", "what the campaign is for (stored in the campaign store)"));
+  t.declare(option_spec("campaign.base_case", T::string, {}, "",
                  "the `wingrock solve` case file every case starts from (mesh, flow, numerics), relative to this file"));
-  t.declare(spec("campaign.directory", T::string, std::string("campaign"), "",
+  t.declare(option_spec("campaign.directory", T::string, std::string("campaign"), "",
                  "output folder (cases/, campaign.h5), relative to this file; `--out` overrides it"));
-  t.declare(spec("set.*.kind", T::choice, {}, "", "what each case of the set runs", {}, {"static", "forced", "free", "rotary"}));
-  t.declare(optional_spec("set.*.base_case", T::string, "",
+  t.declare(option_spec("set.*.kind", T::choice, {}, "", "what each case of the set runs", {}, {"static", "forced", "free", "rotary"}));
+  t.declare(optional_option_spec("set.*.base_case", T::string, "",
                           "this set's base case instead of campaign.base_case (static sets need a steady one, the others an unsteady one)"));
-  t.declare(optional_spec("set.*.theta_deg", T::number_array, "deg",
+  t.declare(optional_option_spec("set.*.theta_deg", T::number_array, "deg",
                           "sting pitch angles theta (the angle of attack at phi = 0)", in_range(-90.0, 90.0)));
-  t.declare(optional_spec("set.*.phi_deg", T::number_array, "deg", "static: roll angles phi", in_range(-180.0, 180.0)));
-  t.declare(spec("set.*.node", T::string, std::string("wing"), "",
+  t.declare(optional_option_spec("set.*.phi_deg", T::number_array, "deg", "static: roll angles phi", in_range(-180.0, 180.0)));
+  t.declare(option_spec("set.*.node", T::string, std::string("wing"), "",
                  "forced, free, rotary: the motion node of the base case that moves (its [motion.<node>] law is replaced)"));
-  t.declare(optional_spec("set.*.phi0_deg", T::number_array, "deg", "forced: mean roll angles; free: release angles",
+  t.declare(optional_option_spec("set.*.phi0_deg", T::number_array, "deg", "forced: mean roll angles; free: release angles",
                           in_range(-180.0, 180.0)));
-  t.declare(optional_spec("set.*.amplitude_deg", T::number_array, "deg", "forced: roll amplitudes", greater_than(0.0)));
-  t.declare(optional_spec("set.*.frequency_Hz", T::number_array, "Hz", "forced: oscillation frequencies", greater_than(0.0)));
-  t.declare(spec("set.*.cycles", T::number, 2.0, "", "forced: oscillation cycles per case", greater_than(0.0)));
-  t.declare(spec("set.*.steps_per_cycle", T::integer, std::int64_t{100}, "", "forced: time steps per cycle", at_least(4)));
-  t.declare(optional_spec("set.*.omega_hat", T::number_array, "",
+  t.declare(optional_option_spec("set.*.amplitude_deg", T::number_array, "deg", "forced: roll amplitudes", greater_than(0.0)));
+  t.declare(optional_option_spec("set.*.frequency_Hz", T::number_array, "Hz", "forced: oscillation frequencies", greater_than(0.0)));
+  t.declare(option_spec("set.*.cycles", T::number, 2.0, "", "forced: oscillation cycles per case", greater_than(0.0)));
+  t.declare(option_spec("set.*.steps_per_cycle", T::integer, std::int64_t{100}, "", "forced: time steps per cycle", at_least(4)));
+  t.declare(optional_option_spec("set.*.omega_hat", T::number_array, "",
                           "rotary: conical rotation rates Omega b / (2 V) about the free-stream direction"));
-  t.declare(optional_spec("set.*.inertia_kg_m2", T::number, "kg m^2", "free: roll inertia of the rig", greater_than(0.0)));
-  t.declare(spec("set.*.coulomb_friction_N_m", T::number, 0.0, "N m", "free: bearing Coulomb friction", at_least(0.0)));
-  t.declare(spec("set.*.viscous_friction_N_m_s", T::number, 0.0, "N m s", "free: bearing viscous friction", at_least(0.0)));
-  t.declare(spec("set.*.coupling", T::choice, std::string("strong"), "", "free: fluid-body coupling", {}, {"strong", "loose"}));
-  t.declare(optional_spec("set.*.time_step_s", T::number, "s", "free, rotary: physical time step (default: the base case's)",
+  t.declare(optional_option_spec("set.*.inertia_kg_m2", T::number, "kg m^2", "free: roll inertia of the rig", greater_than(0.0)));
+  t.declare(option_spec("set.*.coulomb_friction_N_m", T::number, 0.0, "N m", "free: bearing Coulomb friction", at_least(0.0)));
+  t.declare(option_spec("set.*.viscous_friction_N_m_s", T::number, 0.0, "N m s", "free: bearing viscous friction", at_least(0.0)));
+  t.declare(option_spec("set.*.coupling", T::choice, std::string("strong"), "", "free: fluid-body coupling", {}, {"strong", "loose"}));
+  t.declare(optional_option_spec("set.*.time_step_s", T::number, "s", "free, rotary: physical time step (default: the base case's)",
                           greater_than(0.0)));
-  t.declare(optional_spec("set.*.duration_s", T::number, "s", "free, rotary: simulated time (default: the base case's steps)",
+  t.declare(optional_option_spec("set.*.duration_s", T::number, "s", "free, rotary: simulated time (default: the base case's steps)",
                           greater_than(0.0)));
   return t;
 }

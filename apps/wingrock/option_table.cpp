@@ -570,4 +570,24 @@ std::string OptionTable::markdown(const std::map<std::string, std::string>& sect
   return out;
 }
 
+OptionSpec option_spec(std::string key, OptionType type, OptionValue default_value, std::string unit, std::string help,
+                       OptionBounds bounds, std::vector<std::string> choices) {
+  OptionSpec s;
+  s.key = std::move(key);
+  s.type = type;
+  s.default_value = std::move(default_value);
+  s.unit = std::move(unit);
+  s.help = std::move(help);
+  s.bounds = bounds;
+  s.choices = std::move(choices);
+  return s;
+}
+
+OptionSpec optional_option_spec(std::string key, OptionType type, std::string unit, std::string help, OptionBounds bounds,
+                                std::vector<std::string> choices) {
+  OptionSpec s = option_spec(std::move(key), type, {}, std::move(unit), std::move(help), bounds, std::move(choices));
+  s.optional = true;
+  return s;
+}
+
 }  // namespace wingrock::cli

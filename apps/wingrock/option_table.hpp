@@ -59,6 +59,13 @@ struct OptionSpec {
   bool required() const { return std::holds_alternative<std::monostate>(default_value) && !optional; }
 };
 
+// A declared option in one call: with a default (monostate = required), or optional (no default, not
+// required: absent from the resolved table unless given).
+OptionSpec option_spec(std::string key, OptionType type, OptionValue default_value, std::string unit, std::string help,
+                       OptionBounds bounds = {}, std::vector<std::string> choices = {});
+OptionSpec optional_option_spec(std::string key, OptionType type, std::string unit, std::string help,
+                                OptionBounds bounds = {}, std::vector<std::string> choices = {});
+
 class OptionError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

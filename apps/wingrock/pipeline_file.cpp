@@ -7,19 +7,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-OptionSpec opt(std::string key, OptionType type, OptionValue def, std::string unit, std::string help,
-               OptionBounds bounds = {}, std::vector<std::string> choices = {}) {
-  OptionSpec s;
-  s.key = std::move(key);
-  s.type = type;
-  s.default_value = std::move(def);
-  s.unit = std::move(unit);
-  s.help = std::move(help);
-  s.bounds = bounds;
-  s.choices = std::move(choices);
-  return s;
-}
-
 OptionSpec optional(OptionSpec s) {
   s.optional = true;
   return s;
@@ -28,43 +15,43 @@ OptionSpec optional(OptionSpec s) {
 OptionTable make_table() {
   using T = OptionType;
   OptionTable t;
-  t.declare(optional(opt("input.store", T::string, {}, "",
+  t.declare(optional(option_spec("input.store", T::string, {}, "",
                          "campaign store (HDF5, docs/campaign-format.md); relative to the pipeline file")));
-  t.declare(optional(opt("input.campaign", T::string, {}, "",
+  t.declare(optional(option_spec("input.campaign", T::string, {}, "",
                          "campaign file run first by `wingrock campaign` (its store is then the input); "
                          "exactly one of input.store and input.campaign")));
-  t.declare(opt("identify.family", T::choice, std::string("lag"), "",
+  t.declare(option_spec("identify.family", T::choice, std::string("lag"), "",
                 "model family fitted with covariance and used for bifurcation and predictions", {},
                 {"lag", "derivative", "polynomial"}));
-  t.declare(opt("bifurcate.from", T::number, 15.0, "deg", "start of the alpha range", in_range(-90, 90)));
-  t.declare(opt("bifurcate.to", T::number, 35.0, "deg", "end of the alpha range (> from)", in_range(-90, 90)));
-  t.declare(opt("bifurcate.amplitude_alpha", T::number, 30.0, "deg",
+  t.declare(option_spec("bifurcate.from", T::number, 15.0, "deg", "start of the alpha range", in_range(-90, 90)));
+  t.declare(option_spec("bifurcate.to", T::number, 35.0, "deg", "end of the alpha range (> from)", in_range(-90, 90)));
+  t.declare(option_spec("bifurcate.amplitude_alpha", T::number, 30.0, "deg",
                 "alpha at which the limit-cycle amplitude and its sigma are reported", in_range(-90, 90)));
-  t.declare(opt("bifurcate.cycles", T::boolean, true, "", "continue limit cycles from the Hopf points"));
-  t.declare(opt("uncertainty.fd_relative_step", T::number, 1e-3, "",
+  t.declare(option_spec("bifurcate.cycles", T::boolean, true, "", "continue limit cycles from the Hopf points"));
+  t.declare(option_spec("uncertainty.fd_relative_step", T::number, 1e-3, "",
                 "finite-difference step of the sensitivities, relative to each parameter's standard error",
                 in_range(1e-8, 1.0)));
-  t.declare(opt("uncertainty.monte_carlo", T::integer, std::int64_t{0}, "",
+  t.declare(option_spec("uncertainty.monte_carlo", T::integer, std::int64_t{0}, "",
                 "parameter sets sampled from the covariance to check the linearised sigma (0 = none)",
                 in_range(0, 10000)));
-  t.declare(opt("uncertainty.seed", T::integer, std::int64_t{1}, "", "seed of the Monte-Carlo sample",
+  t.declare(option_spec("uncertainty.seed", T::integer, std::int64_t{1}, "", "seed of the Monte-Carlo sample",
                 in_range(0, 4294967295.0)));
-  t.declare(optional(opt("predict.alpha", T::number_array, {}, "deg",
+  t.declare(optional(option_spec("predict.alpha", T::number_array, {}, "deg",
                          "free-to-roll conditions: sting angles (default: those of the store's free records)")));
-  t.declare(optional(opt("predict.phi0", T::number_array, {}, "deg",
+  t.declare(optional(option_spec("predict.phi0", T::number_array, {}, "deg",
                          "free-to-roll conditions: release roll angles, one per predict.alpha")));
-  t.declare(opt("predict.duration", T::number, 60.0, "s", "simulated time of each prediction", greater_than(0)));
-  t.declare(optional(opt("basins.alpha", T::number_array, {}, "deg", "sting angles of basin maps (default: none)")));
-  t.declare(opt("basins.grid", T::integer, std::int64_t{9}, "", "releases per axis (N x N)", in_range(2, 201)));
-  t.declare(opt("basins.phi0_max", T::number, 40.0, "deg", "release roll angles in [-max, max]", greater_than(0)));
-  t.declare(opt("basins.p0_max", T::number, 200.0, "deg/s", "release roll rates in [-max, max]", greater_than(0)));
-  t.declare(opt("basins.duration", T::number, 40.0, "s", "simulated time per release", greater_than(0)));
-  t.declare(optional(opt("reference.file", T::string, {}, "",
+  t.declare(option_spec("predict.duration", T::number, 60.0, "s", "simulated time of each prediction", greater_than(0)));
+  t.declare(optional(option_spec("basins.alpha", T::number_array, {}, "deg", "sting angles of basin maps (default: none)")));
+  t.declare(option_spec("basins.grid", T::integer, std::int64_t{9}, "", "releases per axis (N x N)", in_range(2, 201)));
+  t.declare(option_spec("basins.phi0_max", T::number, 40.0, "deg", "release roll angles in [-max, max]", greater_than(0)));
+  t.declare(option_spec("basins.p0_max", T::number, 200.0, "deg/s", "release roll rates in [-max, max]", greater_than(0)));
+  t.declare(option_spec("basins.duration", T::number, 40.0, "s", "simulated time per release", greater_than(0)));
+  t.declare(optional(option_spec("reference.file", T::string, {}, "",
                          "reference values (TOML, e.g. datasets/reference/seed-values.toml), shown cited, "
                          "never as computed")));
-  t.declare(opt("report.dir", T::string, std::string("pipeline-report"), "",
+  t.declare(option_spec("report.dir", T::string, std::string("pipeline-report"), "",
                 "output folder: stage folders, report.html, summary.json; relative to the pipeline file"));
-  t.declare(opt("report.plots", T::boolean, true, "", "draw the figures (matplotlib) and embed them"));
+  t.declare(option_spec("report.plots", T::boolean, true, "", "draw the figures (matplotlib) and embed them"));
   return t;
 }
 

@@ -23,25 +23,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-OptionSpec opt(std::string key, OptionType type, OptionValue def, std::string unit, std::string help,
-               OptionBounds bounds = {}, std::vector<std::string> choices = {}) {
-  OptionSpec s;
-  s.key = std::move(key);
-  s.type = type;
-  s.default_value = std::move(def);
-  s.unit = std::move(unit);
-  s.help = std::move(help);
-  s.bounds = bounds;
-  s.choices = std::move(choices);
-  return s;
-}
-
-OptionSpec optional_opt(std::string key, OptionType type, std::string unit, std::string help, OptionBounds bounds = {},
-                        std::vector<std::string> choices = {}) {
-  OptionSpec s = opt(std::move(key), type, {}, std::move(unit), std::move(help), bounds, std::move(choices));
-  s.optional = true;
-  return s;
-}
 
 std::vector<double> vec(const fo::Vec3& v) { return {v[0], v[1], v[2]}; }
 fo::Vec3 vec3(const std::vector<double>& v) { return {v.at(0), v.at(1), v.at(2)}; }
@@ -75,150 +56,150 @@ OptionTable make_table() {
   using T = OptionType;
   OptionTable t;
   // [mesh]
-  t.declare(optional_opt("mesh.generator", T::choice, "",
+  t.declare(optional_option_spec("mesh.generator", T::choice, "",
                          "how the mesh is made: a built-in generator or a CGNS file (required unless the case has "
                          "[component.<name>] tables)",
                          {}, kGenerators));
-  t.declare(opt("mesh.level", T::string, std::string("coarse"), "",
+  t.declare(option_spec("mesh.level", T::string, std::string("coarse"), "",
                 "grid level: coarse, medium, fine (delta_wing, background: cells double per level); tmr_flat_plate "
                 "also takes the TMR names 35x25, 69x49, 137x97, 273x193, 545x385 (coarse = 35x25, medium = 69x49, "
                 "fine = 137x97)"));
-  t.declare(optional_opt("mesh.file", T::string, "", "cgns: the mesh file (relative to the case file)"));
-  t.declare(opt("mesh.cells", T::vector3, std::vector<double>{24, 1, 8}, "",
+  t.declare(optional_option_spec("mesh.file", T::string, "", "cgns: the mesh file (relative to the case file)"));
+  t.declare(option_spec("mesh.cells", T::vector3, std::vector<double>{24, 1, 8}, "",
                 "box, channel: cells in x, y, z (integers)", at_least(1)));
-  t.declare(opt("mesh.size_m", T::vector3, std::vector<double>{3.0, 0.1, 1.0}, "m",
+  t.declare(option_spec("mesh.size_m", T::vector3, std::vector<double>{3.0, 0.1, 1.0}, "m",
                 "box, channel: extent in x, y, z", greater_than(0)));
-  t.declare(opt("mesh.origin_m", T::vector3, std::vector<double>{0.0, 0.0, 0.0}, "m",
+  t.declare(option_spec("mesh.origin_m", T::vector3, std::vector<double>{0.0, 0.0, 0.0}, "m",
                 "box, channel: the corner with the smallest x, y, z"));
-  t.declare(opt("mesh.cell_shape", T::choice, std::string("hexa"), "",
+  t.declare(option_spec("mesh.cell_shape", T::choice, std::string("hexa"), "",
                 "box, channel: hexahedra, or each split into prisms, tetrahedra or pyramids", {},
                 {"hexa", "prism", "tetra", "pyramid"}));
-  t.declare(opt("mesh.bump_height_m", T::number, 0.05, "m",
+  t.declare(option_spec("mesh.bump_height_m", T::number, 0.05, "m",
                 "channel: height of the smooth bump z = h sin^2(pi (x - L/3) / (L/3)) on the lower wall, "
                 "middle third of the length L",
                 at_least(0)));
-  t.declare(opt("mesh.distortion", T::number, 0.0, "",
+  t.declare(option_spec("mesh.distortion", T::number, 0.0, "",
                 "box, channel: random displacement of interior nodes, fraction of the local spacing",
                 bounds_min_max(0.0, 0.3, false, true)));
-  t.declare(opt("mesh.seed", T::integer, std::int64_t{1}, "", "box, channel: random seed of the distortion", at_least(0)));
-  t.declare(opt("mesh.span_m", T::number, fo::TmrFlatPlateSpec{}.span, "m",
+  t.declare(option_spec("mesh.seed", T::integer, std::int64_t{1}, "", "box, channel: random seed of the distortion", at_least(0)));
+  t.declare(option_spec("mesh.span_m", T::number, fo::TmrFlatPlateSpec{}.span, "m",
                 "tmr_flat_plate: thickness of the one-cell-thick 2-D mesh in z", greater_than(0)));
-  t.declare(opt("mesh.wing", T::choice, std::string("delta80_rounded"), "",
+  t.declare(option_spec("mesh.wing", T::choice, std::string("delta80_rounded"), "",
                 "delta_wing: the preset (seed 002 80-deg wing with rounded or sharp edges; seeds 000/001 65-deg "
                 "cropped delta with flaps)",
                 {}, {"delta80_rounded", "delta80_sharp", "delta65"}));
-  t.declare(optional_opt("mesh.wall_spacing_m", T::number, "m",
+  t.declare(optional_option_spec("mesh.wall_spacing_m", T::number, "m",
                          "delta_wing: first cell height at the coarse level (halved per level); default: the preset's",
                          greater_than(0)));
   const fo::BackgroundMeshSpec bg;
-  t.declare(opt("mesh.lower_m", T::vector3, vec(bg.lower), "m", "background: lower corner of the far-field box"));
-  t.declare(opt("mesh.upper_m", T::vector3, vec(bg.upper), "m", "background: upper corner of the far-field box"));
-  t.declare(opt("mesh.box_lower_m", T::vector3, vec(bg.box_lower), "m", "background: lower corner of the refinement box"));
-  t.declare(opt("mesh.box_upper_m", T::vector3, vec(bg.box_upper), "m", "background: upper corner of the refinement box"));
-  t.declare(opt("mesh.box_spacing_m", T::number, bg.box_spacing, "m",
+  t.declare(option_spec("mesh.lower_m", T::vector3, vec(bg.lower), "m", "background: lower corner of the far-field box"));
+  t.declare(option_spec("mesh.upper_m", T::vector3, vec(bg.upper), "m", "background: upper corner of the far-field box"));
+  t.declare(option_spec("mesh.box_lower_m", T::vector3, vec(bg.box_lower), "m", "background: lower corner of the refinement box"));
+  t.declare(option_spec("mesh.box_upper_m", T::vector3, vec(bg.box_upper), "m", "background: upper corner of the refinement box"));
+  t.declare(option_spec("mesh.box_spacing_m", T::number, bg.box_spacing, "m",
                 "background: cell size in the refinement box at the coarse level", greater_than(0)));
-  t.declare(opt("mesh.stretching", T::number, bg.stretching, "",
+  t.declare(option_spec("mesh.stretching", T::number, bg.stretching, "",
                 "background: growth ratio of cells outside the refinement box", in_range(1.0, 2.0)));
-  t.declare(opt("mesh.per_side_patches", T::boolean, bg.per_side_patches, "",
+  t.declare(option_spec("mesh.per_side_patches", T::boolean, bg.per_side_patches, "",
                 "background: patches xmin ... zmax instead of one farfield patch"));
 
   // [flow]
-  t.declare(opt("flow.mach", T::number, {}, "", "free-stream Mach number", greater_than(0)));
-  t.declare(optional_opt("flow.reynolds", T::number, "",
+  t.declare(option_spec("flow.mach", T::number, {}, "", "free-stream Mach number", greater_than(0)));
+  t.declare(optional_option_spec("flow.reynolds", T::number, "",
                          "free-stream Reynolds number per reference.chord_m (required by navier_stokes and rans; "
                          "not used by euler)",
                          greater_than(0)));
-  t.declare(opt("flow.temperature_K", T::number, 300.0, "K", "free-stream static temperature", greater_than(0)));
-  t.declare(opt("flow.pressure_Pa", T::number, 101325.0, "Pa",
+  t.declare(option_spec("flow.temperature_K", T::number, 300.0, "K", "free-stream static temperature", greater_than(0)));
+  t.declare(option_spec("flow.pressure_Pa", T::number, 101325.0, "Pa",
                 "free-stream static pressure (euler; viscous models derive p = rho R T from the Reynolds number)",
                 greater_than(0)));
-  t.declare(opt("flow.alpha_deg", T::number, 0.0, "deg", "angle of attack", in_range(-90, 90)));
-  t.declare(opt("flow.beta_deg", T::number, 0.0, "deg",
+  t.declare(option_spec("flow.alpha_deg", T::number, 0.0, "deg", "angle of attack", in_range(-90, 90)));
+  t.declare(option_spec("flow.beta_deg", T::number, 0.0, "deg",
                 "sideslip angle (positive: wind from starboard; free stream V (cos a cos b, -sin b, sin a cos b))",
                 in_range(-90, 90)));
-  t.declare(opt("flow.gamma", T::number, fo::Gas{}.gamma, "", "ratio of specific heats", bounds_min_max(1.0, 2.0, true, false)));
-  t.declare(opt("flow.gas_constant", T::number, fo::Gas{}.gas_constant, "J/(kg K)", "specific gas constant", greater_than(0)));
-  t.declare(opt("flow.prandtl", T::number, fo::Gas{}.prandtl, "", "laminar Prandtl number", greater_than(0)));
+  t.declare(option_spec("flow.gamma", T::number, fo::Gas{}.gamma, "", "ratio of specific heats", bounds_min_max(1.0, 2.0, true, false)));
+  t.declare(option_spec("flow.gas_constant", T::number, fo::Gas{}.gas_constant, "J/(kg K)", "specific gas constant", greater_than(0)));
+  t.declare(option_spec("flow.prandtl", T::number, fo::Gas{}.prandtl, "", "laminar Prandtl number", greater_than(0)));
 
   // [model]
-  t.declare(opt("model.equations", T::choice, std::string("euler"), "",
+  t.declare(option_spec("model.equations", T::choice, std::string("euler"), "",
                 "euler (inviscid), navier_stokes (laminar), rans (with model.turbulence)", {},
                 {"euler", "navier_stokes", "rans"}));
-  t.declare(opt("model.turbulence", T::choice, std::string("sa"), "",
+  t.declare(option_spec("model.turbulence", T::choice, std::string("sa"), "",
                 "rans: Spalart-Allmaras as TMR defines it (sa) or negative SA (sa_neg)", {}, {"sa", "sa_neg"}));
   const fo::TurbulenceOptions turb;
-  t.declare(opt("model.farfield_viscosity_ratio", T::number, turb.farfield_viscosity_ratio, "",
+  t.declare(option_spec("model.farfield_viscosity_ratio", T::number, turb.farfield_viscosity_ratio, "",
                 "rans: nu_tilde / nu in the free stream (TMR: 3 to 5)", greater_than(0)));
-  t.declare(opt("model.ft2", T::boolean, turb.ft2, "", "rans, sa: keep the ft2 term (false = SA-noft2)"));
+  t.declare(option_spec("model.ft2", T::boolean, turb.ft2, "", "rans, sa: keep the ft2 term (false = SA-noft2)"));
 
   // [numerics]
   const fo::SpatialOptions sp;
-  t.declare(opt("numerics.flux", T::choice, sp.flux, "", "convective flux", {}, fo::convective_flux_names()));
-  t.declare(opt("numerics.order", T::integer, std::int64_t{sp.order}, "", "spatial order (1 or 2, MUSCL)", in_range(1, 2)));
-  t.declare(opt("numerics.limiter", T::boolean, sp.limiter, "", "Venkatakrishnan limiter (second order)"));
-  t.declare(opt("numerics.limiter_k", T::number, sp.limiter_k, "", "limiter threshold K (0 = strict)", at_least(0)));
-  t.declare(opt("numerics.first_order_iterations", T::integer, std::int64_t{0}, "",
+  t.declare(option_spec("numerics.flux", T::choice, sp.flux, "", "convective flux", {}, fo::convective_flux_names()));
+  t.declare(option_spec("numerics.order", T::integer, std::int64_t{sp.order}, "", "spatial order (1 or 2, MUSCL)", in_range(1, 2)));
+  t.declare(option_spec("numerics.limiter", T::boolean, sp.limiter, "", "Venkatakrishnan limiter (second order)"));
+  t.declare(option_spec("numerics.limiter_k", T::number, sp.limiter_k, "", "limiter threshold K (0 = strict)", at_least(0)));
+  t.declare(option_spec("numerics.first_order_iterations", T::integer, std::int64_t{0}, "",
                 "start with this many first-order iterations (a robust start on hard cases), then continue at "
                 "numerics.order from solver.cfl_start; the residual drop stays measured from the first iteration",
                 in_range(0, 100000000)));
-  t.declare(opt("numerics.gradient_stencil", T::choice, std::string("face"), "",
+  t.declare(option_spec("numerics.gradient_stencil", T::choice, std::string("face"), "",
                 "least-squares stencil: face neighbours, or every cell sharing a node (robust on tetrahedra)", {},
                 {"face", "vertex"}));
-  t.declare(opt("numerics.entropy_fix", T::number, sp.flux_options.entropy_fix, "",
+  t.declare(option_spec("numerics.entropy_fix", T::number, sp.flux_options.entropy_fix, "",
                 "roe: Harten's delta as a fraction of the sound speed", at_least(0)));
-  t.declare(opt("numerics.low_mach", T::boolean, sp.flux_options.low_mach, "", "roe: Rieper's low-Mach correction"));
-  t.declare(optional_opt("numerics.reference_mach", T::number, "",
+  t.declare(option_spec("numerics.low_mach", T::boolean, sp.flux_options.low_mach, "", "roe: Rieper's low-Mach correction"));
+  t.declare(optional_option_spec("numerics.reference_mach", T::number, "",
                          "ausm+up: reference Mach number of the low-Mach scaling; default: flow.mach", greater_than(0)));
 
   // [solver]
   const fo::PseudoTimeOptions so;
-  t.declare(opt("solver.cfl_start", T::number, so.cfl_start, "", "initial CFL number", greater_than(0)));
-  t.declare(opt("solver.cfl_max", T::number, so.cfl_max, "", "largest CFL number", greater_than(0)));
-  t.declare(opt("solver.cfl_growth", T::number, so.cfl_growth, "", "CFL factor per iteration with a falling residual", at_least(1)));
-  t.declare(opt("solver.cfl_backoff", T::number, so.cfl_backoff, "", "CFL factor after a rejected update",
+  t.declare(option_spec("solver.cfl_start", T::number, so.cfl_start, "", "initial CFL number", greater_than(0)));
+  t.declare(option_spec("solver.cfl_max", T::number, so.cfl_max, "", "largest CFL number", greater_than(0)));
+  t.declare(option_spec("solver.cfl_growth", T::number, so.cfl_growth, "", "CFL factor per iteration with a falling residual", at_least(1)));
+  t.declare(option_spec("solver.cfl_backoff", T::number, so.cfl_backoff, "", "CFL factor after a rejected update",
                 bounds_min_max(0, 1, true, true)));
-  t.declare(opt("solver.max_backoffs", T::integer, std::int64_t{so.max_backoffs}, "",
+  t.declare(option_spec("solver.max_backoffs", T::integer, std::int64_t{so.max_backoffs}, "",
                 "rejected updates in a row before the run stops as diverged", in_range(1, 1000)));
-  t.declare(opt("solver.max_iterations", T::integer, std::int64_t{so.max_iterations}, "",
+  t.declare(option_spec("solver.max_iterations", T::integer, std::int64_t{so.max_iterations}, "",
                 "pseudo-time iterations (counted from the fresh start, also after --resume)", in_range(1, 100000000)));
-  t.declare(opt("solver.residual_drop_orders", T::number, so.residual_drop_orders, "",
+  t.declare(option_spec("solver.residual_drop_orders", T::number, so.residual_drop_orders, "",
                 "convergence: orders of magnitude the scaled residual must fall", greater_than(0)));
-  t.declare(opt("solver.gmres_restart", T::integer, std::int64_t{so.gmres_restart}, "", "GMRES restart length", in_range(1, 1000)));
-  t.declare(opt("solver.gmres_max_iterations", T::integer, std::int64_t{so.gmres_max_iterations}, "",
+  t.declare(option_spec("solver.gmres_restart", T::integer, std::int64_t{so.gmres_restart}, "", "GMRES restart length", in_range(1, 1000)));
+  t.declare(option_spec("solver.gmres_max_iterations", T::integer, std::int64_t{so.gmres_max_iterations}, "",
                 "GMRES iterations per linear solve", in_range(1, 10000)));
-  t.declare(opt("solver.gmres_tolerance", T::number, so.gmres_tolerance, "",
+  t.declare(option_spec("solver.gmres_tolerance", T::number, so.gmres_tolerance, "",
                 "relative residual of each linear solve", bounds_min_max(0, 1, true, true)));
-  t.declare(opt("solver.krylov_operator", T::choice, so.krylov_operator, "",
+  t.declare(option_spec("solver.krylov_operator", T::choice, so.krylov_operator, "",
                 "matrix_free (Newton-Krylov) or first_order (defect correction)", {}, {"matrix_free", "first_order"}));
 
   // [boundary.<patch>]
-  t.declare(opt("boundary.*.kind", T::choice, {}, "",
+  t.declare(option_spec("boundary.*.kind", T::choice, {}, "",
                 "condition on the mesh patch <name>; built-in generators give defaults (docs/commands/solve.md)", {},
                 {"farfield", "slip_wall", "no_slip_wall", "symmetry", "overset"}));
   // the required default is never used for a pattern: its tables are optional
   // [reference]
-  t.declare(optional_opt("reference.area_m2", T::number, "m^2",
+  t.declare(optional_option_spec("reference.area_m2", T::number, "m^2",
                          "reference area S of the coefficients; default: the generator's (delta_wing: planform area; "
                          "tmr_flat_plate: plate area 2 m x span; else 1)",
                          greater_than(0)));
-  t.declare(optional_opt("reference.span_m", T::number, "m",
+  t.declare(optional_option_spec("reference.span_m", T::number, "m",
                          "reference span b of Cl and Cn; default: the generator's (delta_wing: span; else 1)",
                          greater_than(0)));
-  t.declare(optional_opt("reference.chord_m", T::number, "m",
+  t.declare(optional_option_spec("reference.chord_m", T::number, "m",
                          "reference chord c of Cm and of the Reynolds number; default: the generator's (delta_wing: "
                          "root chord; else 1)",
                          greater_than(0)));
-  t.declare(opt("reference.moment_center_m", T::vector3, std::vector<double>{0.0, 0.0, 0.0}, "m",
+  t.declare(option_spec("reference.moment_center_m", T::vector3, std::vector<double>{0.0, 0.0, 0.0}, "m",
                 "moment reference point, mesh axes"));
 
   // [output]
-  t.declare(opt("output.directory", T::string, std::string("output"), "",
+  t.declare(option_spec("output.directory", T::string, std::string("output"), "",
                 "output folder, relative to the case file (solve --out overrides it)"));
-  t.declare(opt("output.checkpoint_interval", T::integer, std::int64_t{100}, "",
+  t.declare(option_spec("output.checkpoint_interval", T::integer, std::int64_t{100}, "",
                 "write a checkpoint every N iterations (0 = only at the end)", at_least(0)));
-  t.declare(opt("output.surface_csv", T::boolean, true, "", "write surface.csv (Cp, Cf, y+ per wall face)"));
-  t.declare(opt("output.cgns", T::boolean, true, "", "write solution.cgns (volume and wall surface, for ParaView)"));
-  t.declare(opt("output.progress_interval", T::integer, std::int64_t{10}, "",
+  t.declare(option_spec("output.surface_csv", T::boolean, true, "", "write surface.csv (Cp, Cf, y+ per wall face)"));
+  t.declare(option_spec("output.cgns", T::boolean, true, "", "write solution.cgns (volume and wall surface, for ParaView)"));
+  t.declare(option_spec("output.progress_interval", T::integer, std::int64_t{10}, "",
                 "print a progress line every N iterations (and the last; --quiet silences it)", at_least(1)));
   declare_unsteady_options(t);
   return t;

@@ -22,24 +22,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-OptionSpec spec_of(std::string key, OptionType type, OptionValue def, std::string unit, std::string help,
-                   OptionBounds bounds = {}, std::vector<std::string> choices = {}) {
-  OptionSpec s;
-  s.key = std::move(key);
-  s.type = type;
-  s.default_value = std::move(def);
-  s.unit = std::move(unit);
-  s.help = std::move(help);
-  s.bounds = bounds;
-  s.choices = std::move(choices);
-  return s;
-}
-OptionSpec optional_spec(std::string key, OptionType type, std::string unit, std::string help, OptionBounds bounds = {},
-                         std::vector<std::string> choices = {}) {
-  OptionSpec s = spec_of(std::move(key), type, {}, std::move(unit), std::move(help), bounds, std::move(choices));
-  s.optional = true;
-  return s;
-}
 OptionBounds open_closed(double lo, double hi) {
   OptionBounds b;
   b.min = lo;
@@ -91,127 +73,127 @@ bool is_mesh_motion_key(const std::string& key) { return key == "mesh.motion"; }
 
 void declare_unsteady_options(OptionTable& t) {
   using T = OptionType;
-  t.declare(optional_spec("mesh.motion", T::string, "",
+  t.declare(optional_option_spec("mesh.motion", T::string, "",
                           "unsteady single-mesh cases: the motion node that moves the whole mesh rigidly (absent: fixed)"));
   // [time]
-  t.declare(optional_spec("time.steps", T::integer, "",
+  t.declare(optional_option_spec("time.steps", T::integer, "",
                           "physical time steps; given = the case is unsteady (dual time stepping)", in_range(1, 100000000)));
-  t.declare(optional_spec("time.time_step_s", T::number, "s", "physical time step (or time.steps_per_period)", greater_than(0)));
-  t.declare(optional_spec("time.steps_per_period", T::integer, "",
+  t.declare(optional_option_spec("time.time_step_s", T::number, "s", "physical time step (or time.steps_per_period)", greater_than(0)));
+  t.declare(optional_option_spec("time.steps_per_period", T::integer, "",
                           "time step = period / N of the recorded node's fourier law (or time.time_step_s)",
                           in_range(1, 100000000)));
-  t.declare(spec_of("time.scheme", T::choice, std::string("bdf2"), "", "bdf2 (first step bdf1) or bdf1", {}, {"bdf2", "bdf1"}));
-  t.declare(spec_of("time.inner_iterations", T::integer, std::int64_t{40}, "", "pseudo-time iterations per physical step (at most)",
+  t.declare(option_spec("time.scheme", T::choice, std::string("bdf2"), "", "bdf2 (first step bdf1) or bdf1", {}, {"bdf2", "bdf1"}));
+  t.declare(option_spec("time.inner_iterations", T::integer, std::int64_t{40}, "", "pseudo-time iterations per physical step (at most)",
                     in_range(1, 100000)));
-  t.declare(spec_of("time.inner_drop_orders", T::number, 3.0, "", "inner convergence: orders the inner residual must fall",
+  t.declare(option_spec("time.inner_drop_orders", T::number, 3.0, "", "inner convergence: orders the inner residual must fall",
                     greater_than(0)));
-  t.declare(optional_spec("time.inner_cfl_start", T::number, "",
+  t.declare(optional_option_spec("time.inner_cfl_start", T::number, "",
                           "initial pseudo-time CFL of every inner solve; default 50 (solver.cfl_max, growth and GMRES "
                           "settings apply)",
                           greater_than(0)));
-  t.declare(spec_of("time.inner_residual_floor", T::number, 0.0, "m^2",
+  t.declare(option_spec("time.inner_residual_floor", T::number, 0.0, "m^2",
                     "inner solves also stop below this scaled residual (0 = off; for flows that start at round-off)",
                     at_least(0)));
-  t.declare(optional_spec("time.record_node", T::string, "",
+  t.declare(optional_option_spec("time.record_node", T::string, "",
                           "motion node whose angle, rate and body axes the records use; default: the first free node, "
                           "else the first moving one"));
-  t.declare(spec_of("time.free_roll_aerodynamic_moment", T::boolean, true, "",
+  t.declare(option_spec("time.free_roll_aerodynamic_moment", T::boolean, true, "",
                     "verification only: false = free nodes feel no aerodynamic moment (spring, damper alone: an exact "
                     "solution)"));
   // [component.<name>]
-  t.declare(spec_of("component.*.generator", T::choice, {}, "",
+  t.declare(option_spec("component.*.generator", T::choice, {}, "",
                     "component mesh: delta_wing (near-body grid), background, box, or a CGNS file; the first component "
                     "in the file is the background",
                     {}, kComponentGenerators));
-  t.declare(optional_spec("component.*.motion", T::string, "", "motion node the component moves with (absent: fixed)"));
-  t.declare(optional_spec("component.*.level", T::string, "", "delta_wing, background: coarse, medium, fine (default coarse)"));
-  t.declare(optional_spec("component.*.wing", T::choice, "", "delta_wing: the preset (default delta80_rounded)", {},
+  t.declare(optional_option_spec("component.*.motion", T::string, "", "motion node the component moves with (absent: fixed)"));
+  t.declare(optional_option_spec("component.*.level", T::string, "", "delta_wing, background: coarse, medium, fine (default coarse)"));
+  t.declare(optional_option_spec("component.*.wing", T::choice, "", "delta_wing: the preset (default delta80_rounded)", {},
                           {"delta80_rounded", "delta80_sharp", "delta65"}));
-  t.declare(optional_spec("component.*.wall_spacing_m", T::number, "m", "delta_wing: first cell height at the coarse level",
+  t.declare(optional_option_spec("component.*.wall_spacing_m", T::number, "m", "delta_wing: first cell height at the coarse level",
                           greater_than(0)));
-  t.declare(optional_spec("component.*.extent_c", T::number_array, "",
+  t.declare(optional_option_spec("component.*.extent_c", T::number_array, "",
                           "delta_wing: outer box [upstream, downstream, lateral, vertical] in root chords (default "
                           "[1, 4, 1, 1], seed 002's overset block)",
                           greater_than(0)));
-  t.declare(optional_spec("component.*.lower_m", T::vector3, "m", "background, box: lower corner"));
-  t.declare(optional_spec("component.*.upper_m", T::vector3, "m", "background, box: upper corner"));
-  t.declare(optional_spec("component.*.box_lower_m", T::vector3, "m", "background: lower corner of the refinement box"));
-  t.declare(optional_spec("component.*.box_upper_m", T::vector3, "m", "background: upper corner of the refinement box"));
-  t.declare(optional_spec("component.*.box_spacing_m", T::number, "m", "background: cell size in the refinement box",
+  t.declare(optional_option_spec("component.*.lower_m", T::vector3, "m", "background, box: lower corner"));
+  t.declare(optional_option_spec("component.*.upper_m", T::vector3, "m", "background, box: upper corner"));
+  t.declare(optional_option_spec("component.*.box_lower_m", T::vector3, "m", "background: lower corner of the refinement box"));
+  t.declare(optional_option_spec("component.*.box_upper_m", T::vector3, "m", "background: upper corner of the refinement box"));
+  t.declare(optional_option_spec("component.*.box_spacing_m", T::number, "m", "background: cell size in the refinement box",
                           greater_than(0)));
-  t.declare(optional_spec("component.*.stretching", T::number, "", "background: growth ratio outside the box", in_range(1, 2)));
-  t.declare(optional_spec("component.*.cells", T::vector3, "", "box: cells in x, y, z (integers)", at_least(1)));
-  t.declare(optional_spec("component.*.file", T::string, "", "cgns: the mesh file (relative to the case file)"));
+  t.declare(optional_option_spec("component.*.stretching", T::number, "", "background: growth ratio outside the box", in_range(1, 2)));
+  t.declare(optional_option_spec("component.*.cells", T::vector3, "", "box: cells in x, y, z (integers)", at_least(1)));
+  t.declare(optional_option_spec("component.*.file", T::string, "", "cgns: the mesh file (relative to the case file)"));
   // [motion.<node>]
-  t.declare(optional_spec("motion.*.parent", T::string, "", "parent node (absent: the fixed background frame)"));
-  t.declare(spec_of("motion.*.law", T::choice, {}, "",
+  t.declare(optional_option_spec("motion.*.parent", T::string, "", "parent node (absent: the fixed background frame)"));
+  t.declare(option_spec("motion.*.law", T::choice, {}, "",
                     "theta(t): fixed, fourier (forced oscillation), polynomial, constant_rate (rotation), ramp (slow "
                     "sweep), free_roll (1-DOF rigid body driven by the flow)",
                     {}, kLaws));
-  t.declare(optional_spec("motion.*.axis", T::vector3, "",
+  t.declare(optional_option_spec("motion.*.axis", T::vector3, "",
                           "rotation axis in the parent frame (mesh axes); default [-1, 0, 0] = body x, positive right "
                           "wing down"));
-  t.declare(optional_spec("motion.*.origin_m", T::vector3, "m",
+  t.declare(optional_option_spec("motion.*.origin_m", T::vector3, "m",
                           "a point of the axis, parent frame; default [0, 0, 0] (the rig: reference.moment_center_m)"));
-  t.declare(optional_spec("motion.*.axis_along_free_stream", T::boolean, "",
+  t.declare(optional_option_spec("motion.*.axis_along_free_stream", T::boolean, "",
                           "constant_rate: rotate about the free-stream direction (conical rotation, rotary balance)"));
-  t.declare(optional_spec("motion.*.theta0_deg", T::number, "deg", "initial / fixed angle (default 0)"));
-  t.declare(optional_spec("motion.*.rate_deg_s", T::number, "deg/s", "constant_rate, ramp: rate; free_roll: initial rate"));
-  t.declare(optional_spec("motion.*.rate_hat", T::number, "",
+  t.declare(optional_option_spec("motion.*.theta0_deg", T::number, "deg", "initial / fixed angle (default 0)"));
+  t.declare(optional_option_spec("motion.*.rate_deg_s", T::number, "deg/s", "constant_rate, ramp: rate; free_roll: initial rate"));
+  t.declare(optional_option_spec("motion.*.rate_hat", T::number, "",
                           "constant_rate: rate as Omega b / (2 V) (reference.span_m, free-stream speed)"));
-  t.declare(optional_spec("motion.*.theta_end_deg", T::number, "deg", "ramp: the angle where the ramp stops"));
-  t.declare(optional_spec("motion.*.frequency_Hz", T::number, "Hz", "fourier: fundamental frequency", greater_than(0)));
-  t.declare(optional_spec("motion.*.mean_deg", T::number, "deg", "fourier: mean angle phi0 (default 0)"));
-  t.declare(optional_spec("motion.*.amplitude_deg", T::number, "deg",
+  t.declare(optional_option_spec("motion.*.theta_end_deg", T::number, "deg", "ramp: the angle where the ramp stops"));
+  t.declare(optional_option_spec("motion.*.frequency_Hz", T::number, "Hz", "fourier: fundamental frequency", greater_than(0)));
+  t.declare(optional_option_spec("motion.*.mean_deg", T::number, "deg", "fourier: mean angle phi0 (default 0)"));
+  t.declare(optional_option_spec("motion.*.amplitude_deg", T::number, "deg",
                           "fourier: amplitude of sin(2 pi f t) (shorthand for sin_deg = [amplitude])"));
-  t.declare(optional_spec("motion.*.sin_deg", T::number_array, "deg", "fourier: b_1 ... b_K of sin(2 pi k f t)"));
-  t.declare(optional_spec("motion.*.cos_deg", T::number_array, "deg", "fourier: a_1 ... a_K of cos(2 pi k f t)"));
-  t.declare(optional_spec("motion.*.polynomial_deg", T::number_array, "deg/s^k", "polynomial: c_0 ... c_N of sum c_k t^k"));
-  t.declare(optional_spec("motion.*.hold_after_s", T::number, "s", "polynomial: held at its value after this time",
+  t.declare(optional_option_spec("motion.*.sin_deg", T::number_array, "deg", "fourier: b_1 ... b_K of sin(2 pi k f t)"));
+  t.declare(optional_option_spec("motion.*.cos_deg", T::number_array, "deg", "fourier: a_1 ... a_K of cos(2 pi k f t)"));
+  t.declare(optional_option_spec("motion.*.polynomial_deg", T::number_array, "deg/s^k", "polynomial: c_0 ... c_N of sum c_k t^k"));
+  t.declare(optional_option_spec("motion.*.hold_after_s", T::number, "s", "polynomial: held at its value after this time",
                           at_least(0)));
-  t.declare(optional_spec("motion.*.inertia_kg_m2", T::number, "kg m^2", "free_roll: moment of inertia about the axis (required)",
+  t.declare(optional_option_spec("motion.*.inertia_kg_m2", T::number, "kg m^2", "free_roll: moment of inertia about the axis (required)",
                           greater_than(0)));
-  t.declare(optional_spec("motion.*.viscous_friction_N_m_s", T::number, "N m s/rad", "free_roll: viscous bearing friction",
+  t.declare(optional_option_spec("motion.*.viscous_friction_N_m_s", T::number, "N m s/rad", "free_roll: viscous bearing friction",
                           at_least(0)));
-  t.declare(optional_spec("motion.*.coulomb_friction_N_m", T::number, "N m", "free_roll: Coulomb bearing friction (seed 001: 3.5)",
+  t.declare(optional_option_spec("motion.*.coulomb_friction_N_m", T::number, "N m", "free_roll: Coulomb bearing friction (seed 001: 3.5)",
                           at_least(0)));
-  t.declare(optional_spec("motion.*.spring_N_m_rad", T::number, "N m/rad", "free_roll: linear spring (verification, balances)",
+  t.declare(optional_option_spec("motion.*.spring_N_m_rad", T::number, "N m/rad", "free_roll: linear spring (verification, balances)",
                           at_least(0)));
-  t.declare(optional_spec("motion.*.spring_neutral_deg", T::number, "deg", "free_roll: neutral angle of the spring"));
-  t.declare(optional_spec("motion.*.angle_min_deg", T::number, "deg", "free_roll: lower stop (default none)"));
-  t.declare(optional_spec("motion.*.angle_max_deg", T::number, "deg", "free_roll: upper stop (default none)"));
-  t.declare(optional_spec("motion.*.restitution", T::number, "", "free_roll: rebound factor at a stop", in_range(0, 1)));
-  t.declare(optional_spec("motion.*.coupling", T::choice, "",
+  t.declare(optional_option_spec("motion.*.spring_neutral_deg", T::number, "deg", "free_roll: neutral angle of the spring"));
+  t.declare(optional_option_spec("motion.*.angle_min_deg", T::number, "deg", "free_roll: lower stop (default none)"));
+  t.declare(optional_option_spec("motion.*.angle_max_deg", T::number, "deg", "free_roll: upper stop (default none)"));
+  t.declare(optional_option_spec("motion.*.restitution", T::number, "", "free_roll: rebound factor at a stop", in_range(0, 1)));
+  t.declare(optional_option_spec("motion.*.coupling", T::choice, "",
                           "free_roll: loose (one flow solve per step, predictor-corrector) or strong (sub-iterations); "
                           "default strong",
                           {}, {"loose", "strong"}));
-  t.declare(optional_spec("motion.*.subiteration_tolerance_deg", T::number, "deg",
+  t.declare(optional_option_spec("motion.*.subiteration_tolerance_deg", T::number, "deg",
                           "free_roll, strong: sub-iterate until the angle changes less than this (default 1e-6 deg)",
                           greater_than(0)));
-  t.declare(optional_spec("motion.*.max_subiterations", T::integer, "", "free_roll, strong: at most this many flow solves per step",
+  t.declare(optional_option_spec("motion.*.max_subiterations", T::integer, "", "free_roll, strong: at most this many flow solves per step",
                           in_range(1, 1000)));
   // [overset]
   const fo::OversetOptions ov;
-  t.declare(spec_of("overset.fringe_layers", T::integer, std::int64_t{ov.fringe_layers}, "", "receptor layers around field cells",
+  t.declare(option_spec("overset.fringe_layers", T::integer, std::int64_t{ov.fringe_layers}, "", "receptor layers around field cells",
                     in_range(2, 10)));
-  t.declare(spec_of("overset.interpolation", T::choice, ov.interpolation, "", "donor stencil", {}, fo::overset_interpolation_names()));
-  t.declare(spec_of("overset.implicit_hole_cutting", T::boolean, ov.implicit_hole_cutting, "", "the finer cell wins"));
-  t.declare(spec_of("overset.wall_hole_cutting", T::boolean, ov.wall_hole_cutting, "", "cells inside another component's walls are holes"));
-  t.declare(spec_of("overset.min_donor_quality", T::number, ov.min_donor_quality, "",
+  t.declare(option_spec("overset.interpolation", T::choice, ov.interpolation, "", "donor stencil", {}, fo::overset_interpolation_names()));
+  t.declare(option_spec("overset.implicit_hole_cutting", T::boolean, ov.implicit_hole_cutting, "", "the finer cell wins"));
+  t.declare(option_spec("overset.wall_hole_cutting", T::boolean, ov.wall_hole_cutting, "", "cells inside another component's walls are holes"));
+  t.declare(option_spec("overset.min_donor_quality", T::number, ov.min_donor_quality, "",
                     "1 / sum |w| below this: donor-cell fallback", open_closed(0, 1)));
-  t.declare(spec_of("overset.orphan_rule", T::choice, ov.orphan_rule, "", "orphans: nearest donor (counted) or an error", {},
+  t.declare(option_spec("overset.orphan_rule", T::choice, ov.orphan_rule, "", "orphans: nearest donor (counted) or an error", {},
                     {"nearest_donor", "error"}));
-  t.declare(spec_of("overset.search_candidates", T::integer, std::int64_t{ov.search_candidates}, "",
+  t.declare(option_spec("overset.search_candidates", T::integer, std::int64_t{ov.search_candidates}, "",
                     "nearest donor centroids tested for containment", in_range(1, 1000)));
   // [output] (unsteady)
-  t.declare(spec_of("output.campaign", T::string, std::string("campaign.h5"), "",
+  t.declare(option_spec("output.campaign", T::string, std::string("campaign.h5"), "",
                     "unsteady: the campaign store the run's record goes into (relative to the output folder)"));
-  t.declare(optional_spec("output.record_name", T::string, "", "unsteady: the record's name; default: the case file's stem"));
-  t.declare(spec_of("output.record_kind", T::choice, std::string("auto"), "",
+  t.declare(optional_option_spec("output.record_name", T::string, "", "unsteady: the record's name; default: the case file's stem"));
+  t.declare(option_spec("output.record_kind", T::choice, std::string("auto"), "",
                     "unsteady: campaign record kind; auto = free with a free node, forced (fourier), rotary "
                     "(constant_rate), static (ramp, fixed)",
                     {}, {"auto", "static", "forced", "rotary", "free"}));
-  t.declare(spec_of("output.snapshot_interval", T::integer, std::int64_t{0}, "",
+  t.declare(option_spec("output.snapshot_interval", T::integer, std::int64_t{0}, "",
                     "unsteady: CGNS snapshot every N steps with the overset roles (0 = only the final state)", at_least(0)));
 }
 
