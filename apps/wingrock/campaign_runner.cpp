@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wingrock/output_files.hpp"
+#include "wingrock/progress.hpp"
 #include "wingrock/solve_case.hpp"
 #include "wingrock/solve_command.hpp"
 
@@ -131,14 +132,6 @@ int count_complete(const CampaignPlan& plan, const fs::path& dir) {
   return n;
 }
 
-std::string format_seconds(double s) {
-  char b[64];
-  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
-  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
-  return b;
-}
-
 }  // namespace
 
 std::size_t write_campaign_store(const CampaignPlan& plan, const fs::path& dir) {
@@ -247,9 +240,9 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
       const int done = count_complete(plan, dir);
       const int left = summary.cases - done;
       const double per_case = ran > 0 ? elapsed / ran : 0.0;
-      context.err << "campaign: " << c.name << " done in " << format_seconds(case_s) << "; " << done << "/"
+      context.err << "campaign: " << c.name << " done in " << format_duration(case_s) << "; " << done << "/"
                   << summary.cases << " complete, " << left << " left"
-                  << (left > 0 && ran > 0 ? ", about " + format_seconds(per_case * left / std::max(1, mpi.size())) + " to go"
+                  << (left > 0 && ran > 0 ? ", about " + format_duration(per_case * left / std::max(1, mpi.size())) + " to go"
                                           : std::string())
                   << "\n";
     }

@@ -8,6 +8,10 @@
 
 namespace wingrock::cli {
 
+// "42 s", "3 min 07 s", "1.5 h"; "?" when not finite.
+std::string format_duration(double seconds);
+double seconds_since(std::chrono::steady_clock::time_point t0);
+
 class Progress {
  public:
   Progress(std::ostream& err, bool quiet, std::string label, double interval_seconds = 1.0);

@@ -1,9 +1,10 @@
 #include "wingrock/solve_command.hpp"
 
-#include <atomic>
+#include "wingrock/interrupt_guard.hpp"
+#include "wingrock/progress.hpp"
+
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,29 +43,6 @@ CLI::App* add_solve_command(CLI::App& app, SolveSettings& s) {
 }
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted = true; }
-
-// SIGINT/SIGTERM stop the iteration cleanly (checkpoint written) while a solve runs.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_interrupted = false;
-    previous_int_ = std::signal(SIGINT, on_interrupt);
-    previous_term_ = std::signal(SIGTERM, on_interrupt);
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  void (*previous_int_)(int) = SIG_DFL;
-  void (*previous_term_)(int) = SIG_DFL;
-};
 
 struct HistoryRow {
   int iteration = 0;
@@ -179,19 +157,6 @@ std::string case_difference(const SolveCase& c, const std::string& checkpoint_ca
 
 namespace {
 
-std::string format_duration(double seconds) {
-  char buffer[32];
-  if (!std::isfinite(seconds)) return "?";
-  if (seconds < 60) std::snprintf(buffer, sizeof buffer, "%.0f s", seconds);
-  else if (seconds < 3600) std::snprintf(buffer, sizeof buffer, "%.0f min %02.0f s", std::floor(seconds / 60), std::fmod(seconds, 60));
-  else std::snprintf(buffer, sizeof buffer, "%.1f h", seconds / 3600);
-  return buffer;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 }  // namespace
 
 int run_solve(const SolveSettings& s, const CommandContext& context) {
@@ -298,7 +263,7 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
   const int first_iteration = state.iteration;
   const double first_drop = history.empty() ? 0.0 : history.back().drop;
   auto progress = [&](const fo::IterationReport& r) {
-    if (g_interrupted) return false;
+    if (InterruptGuard::requested()) return false;
     if (context.quiet) return true;
     const bool last = r.iteration >= total || r.drop_orders >= c.solver.residual_drop_orders;
     if (r.iteration % c.progress_interval != 0 && !r.rejected && !last) return true;
@@ -354,7 +319,7 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
   const bool converged = result.converged || (!history.empty() && history.back().drop >= c.solver.residual_drop_orders &&
                                               result.stop_reason == "converged");
   const bool diverged = result.stop_reason.rfind("diverged", 0) == 0;
-  const bool interrupted = g_interrupted.load() || result.stop_reason == "stopped by caller";
+  const bool interrupted = InterruptGuard::requested() || result.stop_reason == "stopped by caller";
   const double drop = history.empty() ? 0.0 : [&] {
     for (auto it = history.rbegin(); it != history.rend(); ++it)
       if (!it->rejected) return it->drop;

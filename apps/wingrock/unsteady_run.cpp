@@ -1,9 +1,10 @@
 #include "wingrock/unsteady_run.hpp"
 
+#include "wingrock/interrupt_guard.hpp"
+#include "wingrock/progress.hpp"
+
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,28 +32,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop = true; }
-
-class StopGuard {
- public:
-  StopGuard() {
-    g_stop = false;
-    previous_int_ = std::signal(SIGINT, on_stop_signal);
-    previous_term_ = std::signal(SIGTERM, on_stop_signal);
-  }
-  ~StopGuard() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  StopGuard(const StopGuard&) = delete;
-  StopGuard& operator=(const StopGuard&) = delete;
-
- private:
-  void (*previous_int_)(int) = SIG_DFL;
-  void (*previous_term_)(int) = SIG_DFL;
-};
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
@@ -127,19 +106,6 @@ std::vector<fo::StepRecord> read_history(const fs::path& path, int last_step) {
     if (r.step <= last_step) rows.push_back(r);
   }
   return rows;
-}
-
-std::string format_duration(double seconds) {
-  char buffer[32];
-  if (!std::isfinite(seconds)) return "?";
-  if (seconds < 60) std::snprintf(buffer, sizeof buffer, "%.0f s", seconds);
-  else if (seconds < 3600) std::snprintf(buffer, sizeof buffer, "%.0f min %02.0f s", std::floor(seconds / 60), std::fmod(seconds, 60));
-  else std::snprintf(buffer, sizeof buffer, "%.1f h", seconds / 3600);
-  return buffer;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // The campaign record of the run so far.
@@ -294,10 +260,10 @@ int run_unsteady_solve(const SolveSettings& s, const CommandContext& context, So
   std::string stop_reason = sim->finished() ? "completed" : "";
   bool diverged = false, interrupted = false;
   {
-    StopGuard guard;
-    auto inner_progress = [&](const fo::IterationReport&) { return !g_stop.load(); };
+    InterruptGuard guard;
+    auto inner_progress = [&](const fo::IterationReport&) { return !InterruptGuard::requested(); };
     while (!sim->finished()) {
-      if (g_stop) {
+      if (InterruptGuard::requested()) {
         interrupted = true;
         break;
       }
@@ -310,7 +276,7 @@ int run_unsteady_solve(const SolveSettings& s, const CommandContext& context, So
         stop_reason = std::string("diverged: ") + e.what();
         break;
       }
-      if (g_stop) {  // the step's inner run was cut short: back to its start, so --resume redoes it
+      if (InterruptGuard::requested()) {  // the step's inner run was cut short: back to its start, so --resume redoes it
         interrupted = true;
         sim->restore(before);
         break;
