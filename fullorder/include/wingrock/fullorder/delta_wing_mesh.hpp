@@ -41,14 +41,26 @@ MeshLevel parse_mesh_level(std::string_view name);  // "coarse" | "medium" | "fi
 const char* to_string(MeshLevel level);
 
 // Trailing-edge flaps: plain flaps aft of an unswept hinge line x = root_chord * (1 - chord_fraction),
-// spanning |y| in [inner, outer] * span / 2 on each side. Deflection must be 0 for now (geometry of
-// deflected flaps is the overset issue).
+// spanning |y| in [inner, outer] * span / 2 on each side.
+//   cut_out = false: the flaps are patches of the wing surface ("flap_port", "flap_starboard"), not
+//     deflected (deflection_deg must be 0).
+//   cut_out = true: the wing grid leaves the flap region open for flap component grids (flap_mesh.hpp)
+//     that move relative to the wing: the notch x in [hinge - hinge_gap, root_chord], |y| in
+//     [inner s - side_gap, outer s + side_gap] (s = span / 2) is not part of the wing (no wall faces there;
+//     its lattice cells stay, to be hole-cut by the flap's walls in the overset assembly), the notch's
+//     faces are "wing" wall, and the gaps between them and the flap (hinge_gap ahead of the hinge line,
+//     side_gap at each side edge) hold gap_cells lattice cells each. Needs a cropped wing whose notch lies
+//     aft of the tip kink (the lattice has constant-y lines there). Patches: "wing", "farfield" only.
 struct FlapSpec {
   bool enabled = false;
   double chord_fraction = 0.2;  // hinge at x = (1 - chord_fraction) * root_chord; in (0, 1)
   double inner = 0.2;           // inboard edge, fraction of the semi-span; in [0, outer)
   double outer = 0.9;           // outboard edge, fraction of the semi-span; in (inner, 1]
-  double deflection_deg = 0.0;  // must be 0
+  double deflection_deg = 0.0;  // must be 0 (deflected flaps are flap components moved by the motion tree)
+  bool cut_out = false;         // see above
+  double hinge_gap = 0.003;     // m, cut_out: notch face ahead of the hinge line; > 0
+  double side_gap = 0.003;      // m, cut_out: notch sides beyond the flap's side edges; > 0
+  int gap_cells = 4;            // cut_out: lattice cells across each gap at the coarse level; in [2, 16]
 };
 
 // The far-field box in root chords from the wing: upstream of the apex, downstream of the trailing edge,
