@@ -1,7 +1,8 @@
 // UnsteadySimulation, the orchestration of one unsteady run, against exact references:
-//   - a uniform stream stays uniform (to round-off) while the whole mesh rolls rigidly, and while a
-//     near-body box rolls inside a fixed background box (overset re-assembly every step, zero orphans, the
-//     global overset conservation error at round-off);
+//   - a uniform stream stays uniform (to round-off) while the whole mesh rolls rigidly, and while two
+//     near-body boxes move arbitrarily inside a fixed background box (a tilted-axis roll carried by a
+//     swinging parent node, a held polynomial turn; overset re-assembly every step, zero orphans, the
+//     global overset conservation error at round-off), with and without forced inner iterations;
 //   - free-to-roll coupling with the aerodynamic moment switched off (the verification option): a
 //     spring-damper rig  I phi'' + c phi' + k phi = 0  follows the exact damped oscillation to the BDF2
 //     error, and the energy account closes per cycle (the friction loss equals the exact c int p^2 dt);
@@ -104,27 +105,129 @@ TEST(UnsteadySimulation, UniformStreamStaysUniformWhenTheWholeMeshRolls) {
   EXPECT_LE(max_relative_drift(sim.solution(), w, gas), 1e-12);
 }
 
-TEST(UnsteadySimulation, UniformStreamStaysUniformWithANearBodyGridRollingInsideABackground) {
-  // Reference: the free stream (least-squares receptor stencils are exact for it); no orphans, and the
-  // overset conservation error of a uniform field is zero to round-off.
-  const fo::Gas gas;
-  const fo::FlowVector w = free_stream(gas);
+namespace {
+
+// Two near-body boxes moving inside a fixed background box, 100 BDF2 steps of dt = 5 ms (one period of the
+// 2 Hz law):
+//   "body" (8^3 cells, half-width 0.8 m around (0.9, 0, 0)) rolls about the tilted axis (1, 2, 3)/sqrt(14)
+//          through (0.9, 0.05, -0.03) by 25 deg sin(2 pi 2 t) + 8 deg cos(4 pi 2 t), carried by the node
+//          "carrier", which swings it about a y axis 8 m below (0.02 rad sin(2 pi 2 t): a translation of
+//          +-0.16 m along x with a 1.1 deg pitch);
+//   "flap" (5^3 cells, half-width 0.5 m around (-1.1, 0, 0)) turns about (0.3, 0.2, 1) through its centre
+//          by the polynomial 2 t - 3 t^2 rad, held after 0.4 s (0.32 rad; zero rate after the hold).
+// Background 16^3 cells over [-2.6, 2.6]^3 (0.325 m cells: the near-body cells, 0.2 m, win); free stream
+// M = 0.3, alpha 10 deg, beta 5 deg. The covered background cells are all receptors (the boxes' field
+// cells span < 5 background cells), so there are no holes: moving holes are exercised on the delta wing
+// cases (tests/apps/overset_cycle_test.cpp), not here.
+struct MovingOversetRun {
+  std::unique_ptr<fo::UnsteadySimulation> sim;
+  fo::FlowVector w;
+};
+
+MovingOversetRun moving_overset_boxes(const fo::Gas& gas, const fo::UnsteadyOptions& o) {
+  const double T = 288.15, p = 101325.0, rho = p / (gas.gas_constant * T);
+  const double V = 0.3 * std::sqrt(gas.gamma * gas.gas_constant * T);
+  const Vec3 e = fo::free_stream_direction(10.0 * kDeg, 5.0 * kDeg);
+  const fo::FlowVector w{rho, V * e[0], V * e[1], V * e[2], p};
   std::vector<fo::UnsteadyComponent> comps;
-  comps.push_back({"background", box(12, {-2, -2, -2}, {2, 2, 2}), ""});
-  comps.push_back({"wing", box(8, {-0.7, -0.7, -0.7}, {0.7, 0.7, 0.7}), "wing"});
+  comps.push_back({"background", box(16, {-2.6, -2.6, -2.6}, {2.6, 2.6, 2.6}), ""});
+  comps.push_back({"body", box(8, {0.1, -0.8, -0.8}, {1.7, 0.8, 0.8}), "body"});
+  comps.push_back({"flap", box(5, {-1.6, -0.5, -0.5}, {-0.6, 0.5, 0.5}), "flap"});
   auto b = box_boundaries("background", fo::BoundaryKind::farfield);
-  for (auto& x : box_boundaries("wing", fo::BoundaryKind::overset)) b.push_back(x);
-  fo::MotionTree tree({roll_node("wing", 15.0 * kDeg, 5.0)});
-  fo::UnsteadySimulation sim(std::move(comps), b, std::move(tree), gas, w, fo::SpatialOptions{}, options(0.005, 20));
-  ASSERT_NE(sim.overset(), nullptr);
+  for (auto& x : box_boundaries("body", fo::BoundaryKind::overset)) b.push_back(x);
+  for (auto& x : box_boundaries("flap", fo::BoundaryKind::overset)) b.push_back(x);
+  fo::MotionNodeSpec carrier;
+  carrier.name = "carrier";
+  carrier.axis_origin = {0.0, 0.0, -8.0};
+  carrier.axis_direction = {0.0, 1.0, 0.0};
+  carrier.law.kind = fo::MotionLawKind::fourier;
+  carrier.law.frequency = 2.0;
+  carrier.law.sin_coefficients = {0.02};
+  fo::MotionNodeSpec body;
+  body.name = "body";
+  body.parent = "carrier";
+  body.axis_origin = {0.9, 0.05, -0.03};
+  body.axis_direction = {1.0, 2.0, 3.0};
+  body.law.kind = fo::MotionLawKind::fourier;
+  body.law.frequency = 2.0;
+  body.law.sin_coefficients = {25.0 * kDeg};
+  body.law.cos_coefficients = {0.0, 8.0 * kDeg};
+  fo::MotionNodeSpec flap;
+  flap.name = "flap";
+  flap.axis_origin = {-1.1, 0.0, 0.0};
+  flap.axis_direction = {0.3, 0.2, 1.0};
+  flap.law.kind = fo::MotionLawKind::polynomial;
+  flap.law.polynomial = {0.0, 2.0, -3.0};
+  flap.law.hold_after = 0.4;
+  return {std::make_unique<fo::UnsteadySimulation>(std::move(comps), b, fo::MotionTree({carrier, body, flap}), gas, w,
+                                                   fo::SpatialOptions{}, o),
+          w};
+}
+
+// Runs the 100 steps and checks every step: no orphan, receptors present, conservation error at round-off.
+double run_moving_overset(const fo::UnsteadyOptions& o, int* inner_iterations, double* worst_conservation) {
+  const fo::Gas gas;
+  MovingOversetRun run = moving_overset_boxes(gas, o);
+  fo::UnsteadySimulation& sim = *run.sim;
+  EXPECT_NE(sim.overset(), nullptr);
+  *inner_iterations = 0;
+  *worst_conservation = 0.0;
+  double worst_step = 0.0;
+  fo::Index max_holes = 0, min_holes = 1 << 30;
   while (!sim.finished()) {
     const fo::StepRecord r = sim.step();
     EXPECT_EQ(r.orphan_cells, 0) << "step " << r.step;
     EXPECT_GT(r.receptor_cells, 0);
-    EXPECT_GE(r.assembly_seconds, 0.0);
-    EXPECT_LE(std::abs(r.conservation_error), 1e-11) << "step " << r.step;
+    max_holes = std::max(max_holes, r.hole_cells);
+    min_holes = std::min(min_holes, r.hole_cells);
+    *inner_iterations += r.inner_iterations;
+    *worst_conservation = std::max(*worst_conservation, std::abs(r.conservation_error));
+    worst_step = std::max(worst_step, max_relative_drift(sim.solution(), run.w, gas));
   }
-  EXPECT_LE(max_relative_drift(sim.solution(), w, gas), 1e-11);
+  EXPECT_EQ(sim.steps_done(), 100);
+  std::printf("[ overset ] %d cells, hole cells %d ... %d\n", static_cast<int>(sim.mesh().num_cells()), static_cast<int>(min_holes),
+              static_cast<int>(max_holes));
+  // the motion really happened: the flap reached its hold angle 2 * 0.4 - 3 * 0.16 = 0.32 rad
+  EXPECT_NEAR(sim.motion().angle(sim.motion().index("flap"), sim.time()).theta, 0.32, 1e-14);
+  return std::max(worst_step, max_relative_drift(sim.solution(), run.w, gas));
+}
+
+}  // namespace
+
+TEST(UnsteadySimulation, UniformStreamStaysUniformWithNearBodyGridsMovingArbitrarilyInsideABackground) {
+  // Reference: the free stream (least-squares receptor stencils are exact for it, the GCL holds to
+  // round-off in every component). Issue-5 acceptance: drift <= 1e-12 after 100 steps of arbitrary rigid
+  // motion of the component meshes, no orphans at any step; the overset mass conservation error of a
+  // uniform field is round-off (asserted 1e-12). Production setting: the inner iterations stop at the
+  // absolute floor 1e-13, which a uniform stream meets from its initial guess.
+  int inner = 0;
+  double conservation = 0.0;
+  const double drift = run_moving_overset(options(0.005, 100), &inner, &conservation);
+  std::printf("[ drift ] floor 1e-13: max drift over 100 steps %.3e, inner iterations %d, max |conservation error| %.3e\n",
+              drift, inner, conservation);
+  EXPECT_LE(drift, 1e-12);
+  EXPECT_LE(conservation, 1e-12);
+}
+
+// Study (126 s wall at load 9, too slow for ctest); run:
+//   build-<you>/tests/fullorder_unsteady_simulation_test --gtest_also_run_disabled_tests --gtest_filter='*Forced*'
+TEST(UnsteadySimulation, DISABLED_UniformStreamStaysUniformWithForcedInnerIterationsOnMovingOversetGrids) {
+  // The same motion with the floor off: 2 Newton-Krylov inner iterations run every step on the round-off
+  // residual (receptors re-interpolated in every iteration). Reference: the free stream; drift <= 1e-12.
+  fo::UnsteadyOptions o = options(0.005, 100);
+  o.dual_time.inner_residual_floor = 0.0;
+  o.dual_time.inner.max_iterations = 2;
+  o.dual_time.inner.residual_drop_orders = 20.0;  // never reached: exactly 2 iterations per step
+  o.dual_time.inner.gmres_max_iterations = 5;     // round-off right-hand sides
+  int inner = 0;
+  double conservation = 0.0;
+  const double drift = run_moving_overset(o, &inner, &conservation);
+  std::printf("[ drift ] 2 forced inner iterations: max drift over 100 steps %.3e, inner iterations %d, "
+              "max |conservation error| %.3e\n",
+              drift, inner, conservation);
+  EXPECT_EQ(inner, 200);
+  EXPECT_LE(drift, 1e-12);
+  EXPECT_LE(conservation, 1e-12);
 }
 
 TEST(UnsteadySimulation, SpringDamperFreeRollFollowsTheExactSolution) {
