@@ -49,6 +49,9 @@ namespace wingrock::cli {
 
 // Declares the adaptive.* keys in the campaign file's table (called from campaign_plan.cpp).
 void declare_adaptive_options(OptionTable& table);
+// Without adaptive.target_sigma_deg: refuses any other adaptive.* key given, and drops their defaults so
+// a plain campaign's resolved file shows no [adaptive] table (called from load_campaign).
+void check_adaptive_keys(ResolvedOptions& options);
 
 struct AdaptiveOptions {
   double target_sigma_deg = 0.1;      // deg, > 0: stop when sigma(alpha_H) <= this
@@ -105,5 +108,11 @@ struct AdaptiveSummary {
 // case fails or the run is interrupted (complete cases and decided rounds are kept; rerun to resume).
 AdaptiveSummary run_adaptive_campaign(const std::filesystem::path& campaign_file, const std::filesystem::path& dir,
                                       const CommandContext& context);
+
+// `wingrock campaign CAMPAIGN.toml [--out DIR] [--json FILE]` for a campaign with an [adaptive] table.
+// Exit codes: 0 a clean stop (target reached, round limit, case budget, no Hopf point, nothing to add: the
+// output, the log and --json say which), 1 a case failed or the run was interrupted, 2 bad input.
+int run_adaptive_campaign_command(const std::string& campaign_file, const std::string& out, const std::string& json_file,
+                                  const CommandContext& context);
 
 }  // namespace wingrock::cli

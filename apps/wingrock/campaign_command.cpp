@@ -9,6 +9,7 @@
 #include <omp.h>
 #endif
 
+#include "wingrock/adaptive_campaign.hpp"
 #include "wingrock/campaign_plan.hpp"
 #include "wingrock/campaign_runner.hpp"
 #include "wingrock/mpi_session.hpp"
@@ -35,6 +36,7 @@ int run_campaign_command(const CampaignSettings& s, const CommandContext& contex
     return 0;
   }
   if (s.campaign_file.empty()) throw UsageError("campaign: the campaign file is required (or --list-options)");
+  if (adaptive_requested(s.campaign_file)) return run_adaptive_campaign_command(s.campaign_file, s.out, s.json, context);
   const CampaignPlan plan = load_campaign(s.campaign_file);
   const fs::path dir = s.out.empty() ? plan.directory : fs::path(s.out);
   check_output_folder(dir, s.out.empty() ? "campaign.directory" : "--out");

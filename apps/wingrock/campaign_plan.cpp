@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <map>
 #include <set>
@@ -9,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include "wingrock/adaptive_campaign.hpp"
 #include "wingrock/command_context.hpp"
 #include "wingrock/solve_case.hpp"
 
@@ -50,6 +52,7 @@ OptionTable make_table() {
                           greater_than(0.0)));
   t.declare(optional_option_spec("set.*.duration_s", T::number, "s", "free, rotary: simulated time (default: the base case's steps)",
                           greater_than(0.0)));
+  declare_adaptive_options(t);  // [adaptive]: the adaptive mode (adaptive_campaign.hpp)
   return t;
 }
 
@@ -149,13 +152,22 @@ std::string campaign_file_reference() {
                "product of its lists, one case per combination."}});
 }
 
-CampaignPlan load_campaign(const std::filesystem::path& file) {
+CampaignPlan load_campaign(const std::filesystem::path& file, const std::string& extra_sets) {
   ResolvedOptions o;
   try {
-    o = campaign_options().load_file(file);
+    if (extra_sets.empty()) {
+      o = campaign_options().load_file(file);
+    } else {
+      (void)campaign_options().load_file(file);  // the file's own errors name the file's lines
+      std::ifstream in(file, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf() << "\n" << extra_sets;
+      o = campaign_options().load_string(text.str(), file.string());
+    }
   } catch (const OptionError& e) {
     throw UsageError(e.what());
   }
+  check_adaptive_keys(o);
   CampaignPlan plan;
   plan.file = file;
   const std::filesystem::path here = file.parent_path();

@@ -45,10 +45,13 @@ struct CampaignPlan {
   std::filesystem::path base_case;  // resolved path
   std::string resolved_toml;        // the resolved campaign file
   std::vector<CampaignCase> cases;  // in expansion order (sets in file order, values in list order)
+  std::string source = "fullorder";  // the store's provenance source ("model" for the model executor)
 };
 
 // Loads, checks and expands a campaign file. Throws UsageError naming the file, line and key (unknown
 // keys, empty value lists, a base case that does not load, duplicate case names).
-CampaignPlan load_campaign(const std::filesystem::path& file);
+// `extra_sets`: TOML text of further [set.<name>] tables read as if appended to the file (the adaptive
+// mode's generated rounds; relative paths in them are taken from the file's folder).
+CampaignPlan load_campaign(const std::filesystem::path& file, const std::string& extra_sets = {});
 
 }  // namespace wingrock::cli

@@ -138,7 +138,7 @@ std::size_t write_campaign_store(const CampaignPlan& plan, const fs::path& dir) 
   datasets::Campaign store;
   store.description = plan.description;
   store.created_by = std::string("wingrock ") + WINGROCK_VERSION + " campaign";
-  store.source = "fullorder";
+  store.source = plan.source;
   store.manifest_toml = plan.resolved_toml;
   // Static points of one set and pitch angle become one phi sweep.
   std::map<std::string, std::vector<datasets::Record>> sweeps;
@@ -219,7 +219,7 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
       std::vector<datasets::Record> records = runner(c, case_dir, resume);
       datasets::Campaign one;
       one.created_by = std::string("wingrock ") + WINGROCK_VERSION + " campaign";
-      one.source = "fullorder";
+      one.source = plan.source;
       one.records = std::move(records);
       datasets::write_campaign(case_dir / "record.h5", one);
       ++ran;
