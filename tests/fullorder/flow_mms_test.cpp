@@ -15,6 +15,7 @@
 #include "manufactured_solution.hpp"
 #include "wingrock/fullorder/block_mesh.hpp"
 #include "wingrock/fullorder/pseudo_time_solver.hpp"
+#include "wingrock/fullorder/viscous_flux.hpp"
 
 namespace wingrock::fullorder {
 namespace {
@@ -181,6 +182,172 @@ TEST(FlowMmsStudy, DISABLED_Levels) {
     if (e.size() > 1)
       std::printf("  order %d -> %d: rho %.3f  p %.3f\n", levels[e.size() - 2], n,
                   std::log2(e[e.size() - 2].first / e.back().first), std::log2(e[e.size() - 2].second / e.back().second));
+  }
+}
+
+
+// Diagnostic (no solve): the viscous face fluxes of the scheme evaluated on the exact solution (cell
+// centroid values) against the exact viscous flux at the face centroid, by face kind, per level; and the
+// same face formula fed with the exact cell gradients, to separate the gradient error from the face
+// formula. MMS_SHAPE, MMS_LEVELS as in the study.
+TEST(FlowMmsStudy, DISABLED_ViscousFaceFluxError) {
+  const std::string shape_name = std::getenv("MMS_SHAPE") ? std::getenv("MMS_SHAPE") : "tetra";
+  const BlockCellShape shape = shape_name == "hexa" ? BlockCellShape::hexa : BlockCellShape::tetra;
+  const double mu = 10.0;
+  std::vector<int> levels;
+  for (std::string l = std::getenv("MMS_LEVELS") ? std::getenv("MMS_LEVELS") : "8,16,32"; !l.empty();) {
+    const auto comma = l.find(',');
+    levels.push_back(std::atoi(l.substr(0, comma).c_str()));
+    l = comma == std::string::npos ? "" : l.substr(comma + 1);
+  }
+  for (int n : levels) {
+    const Mesh mesh = block_mesh(spec_for(n, shape));
+    Gas gas;
+    gas.constant_viscosity = mu;
+    const double kcond = gas.gamma * gas.gas_constant / (gas.gamma - 1.0) * mu / gas.prandtl;
+    const FlowVector reference = test::manufactured_primitive(0.5, 0.5, kLength);
+    std::vector<PatchBoundary> b = {{"imin", BoundaryKind::prescribed}, {"imax", BoundaryKind::prescribed},
+                                    {"jmin", BoundaryKind::prescribed}, {"jmax", BoundaryKind::prescribed},
+                                    {"kmin", BoundaryKind::symmetry},   {"kmax", BoundaryKind::symmetry}};
+    SpatialOptions options;
+    options.limiter = false;
+    options.gradient_stencil = shape == BlockCellShape::tetra ? GradientStencil::vertex : GradientStencil::face;
+    if (const char* st = std::getenv("MMS_STENCIL"))
+      options.gradient_stencil = std::string(st) == "face" ? GradientStencil::face : GradientStencil::vertex;
+    options.model = FlowModel::euler;
+    FlowResidual euler(mesh, gas, reference, b, options);
+    options.model = FlowModel::navier_stokes;
+    FlowResidual ns(mesh, gas, reference, b, options);
+    std::vector<FlowVector> outside;
+    for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
+      const Vec3& x = mesh.face_centroids()[static_cast<std::size_t>(f)];
+      outside.push_back(test::manufactured_primitive(x[0], x[1], kLength));
+    }
+    euler.set_farfield_states(outside);
+    ns.set_farfield_states(outside);
+    std::vector<FlowVector> u, r(static_cast<std::size_t>(mesh.num_cells()));
+    for (Index c = 0; c < mesh.num_cells(); ++c) {
+      const Vec3& x = mesh.cell_centroids()[static_cast<std::size_t>(c)];
+      u.push_back(conservative_from_primitive(test::manufactured_primitive(x[0], x[1], kLength), gas.gamma));
+    }
+    std::printf("n = %d\n", n);
+    std::vector<FlowVector> r_euler(r.size());
+    euler.evaluate(u, r_euler);
+    ns.evaluate(u, r);
+    // Viscous truncation error averaged over groups of `group` consecutive cells (6 = the tetrahedra of
+    // one hexahedron: the part that does not oscillate from cell to cell, which sets the order).
+    {
+      const int group = shape == BlockCellShape::tetra ? 6 : 1;
+      double tv[5] = {}, tv_cell[5] = {};
+      int groups = 0;
+      for (Index c0 = 0; c0 + group <= mesh.num_cells(); c0 += group) {
+        FlowVector sum{}, src{};
+        double vol = 0.0;
+        bool near_boundary = false;  // a group with a cell within 0.1 of the prescribed sides is left out
+        for (Index c = c0; c < c0 + group; ++c) {
+          const Vec3& x = mesh.cell_centroids()[static_cast<std::size_t>(c)];
+          near_boundary = near_boundary || x[0] < 0.1 || x[0] > 0.9 || x[1] < 0.1 || x[1] > 0.9;
+        }
+        if (near_boundary) continue;
+        for (Index c = c0; c < c0 + group; ++c) {
+          const auto ci = static_cast<std::size_t>(c);
+          const Vec3& x = mesh.cell_centroids()[ci];
+          const FlowVector s1 = test::manufactured_source(x[0], x[1], kLength, gas, mu);
+          const FlowVector s0 = test::manufactured_source(x[0], x[1], kLength, gas, 0.0);
+          const double v = mesh.cell_volumes()[ci];
+          for (int k = 0; k < 5; ++k) {
+            sum[k] += r[ci][k] - r_euler[ci][k];
+            src[k] += (s1[k] - s0[k]) * v;
+            tv_cell[k] += std::pow((r[ci][k] - r_euler[ci][k]) / v - (s1[k] - s0[k]), 2);
+          }
+          vol += v;
+        }
+        ++groups;
+        for (int k = 0; k < 5; ++k) tv[k] += std::pow((sum[k] - src[k]) / vol, 2);
+      }
+      std::printf("  away from the prescribed sides: viscous truncation rms per cell (x-mom y-mom z-mom energy): %.3e %.3e %.3e %.3e"
+                  "   per group of %d: %.3e %.3e %.3e %.3e\n",
+                  std::sqrt(tv_cell[1] / (groups * group)), std::sqrt(tv_cell[2] / (groups * group)),
+                  std::sqrt(tv_cell[3] / (groups * group)), std::sqrt(tv_cell[4] / (groups * group)), group,
+                  std::sqrt(tv[1] / groups), std::sqrt(tv[2] / groups), std::sqrt(tv[3] / groups), std::sqrt(tv[4] / groups));
+    }
+    // Truncation error of the NS residual per cell: (R - S V) / V, rms over cells touching a prescribed
+    // face and over the others.
+    double tau_b[5] = {}, tau_i[5] = {};
+    int nb_cells = 0, ni_cells = 0;
+    std::vector<bool> touches(static_cast<std::size_t>(mesh.num_cells()), false);
+    for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f)
+      if (ns.boundary_of_face(f).kind == BoundaryKind::prescribed) touches[static_cast<std::size_t>(mesh.face_owner(f))] = true;
+    for (Index c = 0; c < mesh.num_cells(); ++c) {
+      const auto ci = static_cast<std::size_t>(c);
+      const Vec3& x = mesh.cell_centroids()[ci];
+      const FlowVector s = test::manufactured_source(x[0], x[1], kLength, gas, mu);
+      const double v = mesh.cell_volumes()[ci];
+      double* t = touches[ci] ? tau_b : tau_i;
+      (touches[ci] ? nb_cells : ni_cells)++;
+      for (int k = 0; k < 5; ++k) t[k] += std::pow(r[ci][k] / v - s[k], 2);
+    }
+    // Face flux errors: [kind][variant][component]; kind 0 interior, 1 prescribed, 2 symmetry; variant 0
+    // the scheme, 1 the same face formula with exact cell gradients (interior faces only).
+    double err[3][2][5] = {}, mag[3][5] = {};
+    int count[3] = {};
+    const auto centres = mesh.cell_centroids();
+    auto exact_grad = [&](const Vec3& x) {
+      const auto ge = test::manufactured_velocity_temperature_gradient(x[0], x[1], kLength, gas);
+      VelocityTemperatureGradient g;
+      for (int i = 0; i < 4; ++i) g[static_cast<std::size_t>(i)] = {ge[i][0], ge[i][1], ge[i][2]};
+      return g;
+    };
+    auto temperature = [&](const FlowVector& w) { return w[4] / (w[0] * gas.gas_constant); };
+    for (Index f = 0; f < mesh.num_faces(); ++f) {
+      const auto fi = static_cast<std::size_t>(f);
+      const int kind = f < mesh.num_interior_faces() ? 0 : ns.boundary_of_face(f).kind == BoundaryKind::prescribed ? 1 : 2;
+      const Vec3& xf = mesh.face_centroids()[fi];
+      const Vec3& nrm = ns.unit_normals()[fi];
+      const double area = ns.face_areas()[fi];
+      const FlowVector wf = test::manufactured_primitive(xf[0], xf[1], kLength);
+      const FlowVector exact = viscous_flux({wf[1], wf[2], wf[3]}, exact_grad(xf), nrm, mu, kind == 2 ? 0.0 : kcond);
+      FlowVector disc;
+      for (int k = 0; k < 5; ++k) disc[k] = (euler.face_fluxes()[fi][k] - ns.face_fluxes()[fi][k]) / area;
+      FlowVector alt = exact;
+      if (kind == 0) {
+        const auto o = static_cast<std::size_t>(mesh.face_owner(f)), nb = static_cast<std::size_t>(mesh.face_neighbour(f));
+        const FlowVector wo = test::manufactured_primitive(centres[o][0], centres[o][1], kLength);
+        const FlowVector wn = test::manufactured_primitive(centres[nb][0], centres[nb][1], kLength);
+        const auto go = exact_grad(centres[o]), gn = exact_grad(centres[nb]);
+        const Vec3 d{centres[nb][0] - centres[o][0], centres[nb][1] - centres[o][1], centres[nb][2] - centres[o][2]};
+        VelocityTemperatureGradient g;
+        const double so[4] = {wo[1], wo[2], wo[3], temperature(wo)}, sn[4] = {wn[1], wn[2], wn[3], temperature(wn)};
+        for (std::size_t i = 0; i < 4; ++i) {
+          const Vec3 avg{0.5 * (go[i][0] + gn[i][0]), 0.5 * (go[i][1] + gn[i][1]), 0.5 * (go[i][2] + gn[i][2])};
+          g[i] = corrected_face_gradient(avg, so[i], sn[i], d);
+        }
+        alt = viscous_flux({0.5 * (wo[1] + wn[1]), 0.5 * (wo[2] + wn[2]), 0.0}, g, nrm, mu, kcond);
+      }
+      ++count[kind];
+      for (int k = 0; k < 5; ++k) {
+        err[kind][0][k] += std::pow(disc[k] - exact[k], 2);
+        err[kind][1][k] += std::pow(alt[k] - exact[k], 2);
+        mag[kind][k] += exact[k] * exact[k];
+      }
+    }
+    const char* names[3] = {"interior", "prescribed", "symmetry"};
+    for (int kind = 0; kind < 3; ++kind) {
+      std::printf("  %-10s faces %6d  rms err (x-mom y-mom z-mom energy):", names[kind], count[kind]);
+      for (int k = 1; k < 5; ++k) std::printf(" %.3e", std::sqrt(err[kind][0][k] / count[kind]));
+      if (kind == 0) {
+        std::printf("  | exact cell grads:");
+        for (int k = 1; k < 5; ++k) std::printf(" %.3e", std::sqrt(err[kind][1][k] / count[kind]));
+      }
+      std::printf("  | rms exact:");
+      for (int k = 1; k < 5; ++k) std::printf(" %.3e", std::sqrt(mag[kind][k] / count[kind]));
+      std::printf("\n");
+    }
+    std::printf("  truncation rms (mass x-mom y-mom z-mom energy) boundary cells %d:", nb_cells);
+    for (int k = 0; k < 5; ++k) std::printf(" %.3e", std::sqrt(tau_b[k] / nb_cells));
+    std::printf("\n  truncation rms interior cells %d:", ni_cells);
+    for (int k = 0; k < 5; ++k) std::printf(" %.3e", std::sqrt(tau_i[k] / ni_cells));
+    std::printf("\n");
   }
 }
 

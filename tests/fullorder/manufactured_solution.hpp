@@ -4,6 +4,7 @@
 // and its exact source S = div (F - F_v)(W_m) by nested forward-mode dual numbers (exact first and second
 // derivatives, no truncation).
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -94,6 +95,26 @@ inline FlowVector manufactured_source(double x, double y, double length, const G
     for (int k = 0; k < 5; ++k) s[k] += f[k].d;
   }
   return s;
+}
+
+}  // namespace wingrock::fullorder::test
+
+namespace wingrock::fullorder::test {
+
+// Exact gradients of (u, v, w, T) at (x, y) (rows u, v, w, T; columns d/dx, d/dy, d/dz), by duals.
+inline std::array<std::array<double, 3>, 4> manufactured_velocity_temperature_gradient(double x, double y, double length,
+                                                                                       const Gas& gas) {
+  std::array<std::array<double, 3>, 4> g{};
+  for (int k = 0; k < 2; ++k) {
+    const Dual<double> xd{x, k == 0 ? 1.0 : 0.0}, yd{y, k == 1 ? 1.0 : 0.0};
+    Dual<double> w[5];
+    manufactured(xd, yd, length, w);
+    const Dual<double> t = w[4] / (gas.gas_constant * w[0]);
+    g[0][k] = w[1].d;
+    g[1][k] = w[2].d;
+    g[3][k] = t.d;
+  }
+  return g;
 }
 
 }  // namespace wingrock::fullorder::test
