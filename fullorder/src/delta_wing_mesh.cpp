@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "grid_distribution.hpp"
@@ -50,10 +51,26 @@ std::string DeltaWingSpec::validate() const {
     if (!(flaps.chord_fraction > 0.0 && flaps.chord_fraction < 1.0)) return "flaps.chord_fraction must be in (0, 1)";
     if (!(flaps.inner >= 0.0 && flaps.inner < flaps.outer)) return "flaps.inner must be in [0, flaps.outer)";
     if (!(flaps.outer <= 1.0)) return "flaps.outer must be <= 1";
-    if (flaps.deflection_deg != 0.0) return "flaps.deflection_deg must be 0 (deflected flaps are not meshed yet)";
+    if (flaps.deflection_deg != 0.0)
+      return "flaps.deflection_deg must be 0 (deflected flaps are flap component grids moved by the motion tree)";
     const double hinge = (1.0 - flaps.chord_fraction) * root_chord;
     if (std::abs(hinge - kink_x()) < 0.01 * root_chord && hinge != kink_x())
       return "flaps.chord_fraction puts the hinge within 0.01 root_chord of the tip kink (too thin a cell row)";
+    if (flaps.cut_out) {
+      if (!(flaps.hinge_gap > 0.0 && flaps.hinge_gap < 0.5 * flaps.chord_fraction * root_chord))
+        return "flaps.hinge_gap must be in (0, flap chord / 2)";
+      if (!(flaps.side_gap > 0.0 && flaps.side_gap < 0.25 * (flaps.outer - flaps.inner) * semi_span()))
+        return "flaps.side_gap must be in (0, flap span / 4)";
+      if (!(flaps.hinge_gap_cells >= 2 && flaps.hinge_gap_cells <= 16)) return "flaps.hinge_gap_cells must be in [2, 16]";
+      if (!(flaps.side_gap_cells >= 2 && flaps.side_gap_cells <= 16)) return "flaps.side_gap_cells must be in [2, 16]";
+      if (!(tip_chord > 0.0 && hinge - flaps.hinge_gap > kink_x() + 0.01 * root_chord))
+        return "flaps.cut_out needs a cropped wing (tip_chord > 0) with the notch (hinge - hinge_gap) at least 0.01 "
+               "root_chord aft of the tip kink";
+      if (!(flaps.inner * semi_span() - flaps.side_gap > 0.05 * semi_span()))
+        return "flaps.inner: the notch (inner s - side_gap) must stay 0.05 semi-spans off the root";
+      if (!(flaps.outer * semi_span() + flaps.side_gap < 0.98 * semi_span()))
+        return "flaps.outer: the notch (outer s + side_gap) must leave 2 % of the semi-span of wing at the tip";
+    }
   }
   if (!(wall_spacing > 0.0 && wall_spacing < 0.01 * root_chord)) return "wall_spacing must be in (0, 0.01 root_chord)";
   if (!(extent.upstream >= 0.2 && extent.downstream >= 0.2 && extent.lateral >= 0.2 && extent.vertical >= 0.2))
@@ -97,6 +114,18 @@ double point_segment_distance(double px, double py, double ax, double ay, double
   const double dx = bx - ax, dy = by - ay;
   const double t = std::clamp(((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
   return std::hypot(px - ax - t * dx, py - ay - t * dy);
+}
+
+// Replaces the nodes of a sorted distribution inside (a - h, b + h) (h = (b - a) / n, so no sliver is
+// left next to the gap) by n uniform cells on [a, b].
+void insert_gap(std::vector<double>& nodes, double a, double b, int n) {
+  const double h = (b - a) / n;
+  std::vector<double> out;
+  for (double x : nodes)
+    if (!(x > a - h && x < b + h)) out.push_back(x);
+  for (int k = 0; k <= n; ++k) out.push_back(k == n ? b : a + k * h);
+  std::sort(out.begin(), out.end());
+  nodes.swap(out);
 }
 
 // Local semi-span of the lattice: the planform's, held at min_semi_span near and ahead of the apex.
@@ -145,7 +174,9 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
     if (s.tip_chord > 0.0) d = std::min(d, std::abs(x - s.kink_x()) / c);
     return std::min(1.0, 0.12 + 2.5 * d);
   };
-  const std::vector<double> x_wing = detail::distribute(wing_breaks, 32 * f, chord_size);
+  std::vector<double> x_wing = detail::distribute(wing_breaks, 32 * f, chord_size);
+  const bool cut = s.flaps.enabled && s.flaps.cut_out;
+  if (cut) insert_gap(x_wing, hinge - s.flaps.hinge_gap, hinge, s.flaps.hinge_gap_cells * f);
   const double dx_apex = x_wing[1] - x_wing[0], dx_te = x_wing.back() - x_wing[x_wing.size() - 2];
   const std::vector<double> x_up = detail::geometric_cells(s.extent.upstream * c, 12 * f, dx_apex);
   const std::vector<double> x_down = detail::geometric_cells(s.extent.downstream * c, 14 * f, dx_te);
@@ -167,7 +198,12 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   }
   std::sort(eta_breaks.begin(), eta_breaks.end());
   const auto span_size = [](double eta) { return std::min(1.0, 0.15 + 1.4 * (1.0 - eta)); };
-  const std::vector<double> eta = detail::distribute(eta_breaks, 14 * f, span_size);
+  std::vector<double> eta = detail::distribute(eta_breaks, 14 * f, span_size);
+  const double eta_notch_in = s.flaps.inner - s.flaps.side_gap / b2, eta_notch_out = s.flaps.outer + s.flaps.side_gap / b2;
+  if (cut) {
+    insert_gap(eta, eta_notch_in, s.flaps.inner, s.flaps.side_gap_cells * f);
+    insert_gap(eta, s.flaps.outer, eta_notch_out, s.flaps.side_gap_cells * f);
+  }
   const int ns = static_cast<int>(eta.size()) - 1, no = 10 * f;
   const double deta_edge = eta[static_cast<std::size_t>(ns)] - eta[static_cast<std::size_t>(ns - 1)];
   const int nj = 2 * (ns + no);
@@ -189,6 +225,20 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   const int k_lo = nz, k_hi = nz + nw;
   const double z_far_abs = s.extent.vertical * c;
 
+  // Inside a cut-out notch (strictly: its faces stay on the wing) the lattice follows the flap's profile
+  // (the wing's thickness at the hinge with the trailing-edge bevel, no tip bevel), so that the lattice
+  // cells there are the flap's body at zero deflection: all of them hole-cut by the flap's wall, none thin.
+  const double x_notch_face = hinge - s.flaps.hinge_gap;
+  const double y_notch_in = s.flaps.inner * b2 - s.flaps.side_gap, y_notch_out = s.flaps.outer * b2 + s.flaps.side_gap;
+  const auto in_notch = [&](double x, double y) {
+    const double tol = 1e-9 * c;
+    return cut && x > x_notch_face + tol && std::abs(y) > y_notch_in + tol && std::abs(y) < y_notch_out - tol;
+  };
+  const auto notch_half_thickness = [&](double x) {
+    const double e = 0.5 * s.edge_thickness;
+    return std::max(e, std::min(0.5 * s.thickness, e + (c - x) * std::tan(s.trailing_edge_bevel_deg * kDeg)));
+  };
+
   // --- nodes
   const auto node = [&](int i, int j, int k) { return static_cast<Index>(i + (ni + 1) * (j + (nj + 1) * k)); };
   std::vector<Vec3> nodes(static_cast<std::size_t>((ni + 1) * (nj + 1) * (nk + 1)));
@@ -207,7 +257,7 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
     }
     for (int j = 0; j <= nj; ++j) {
       const double y = y_of_j[static_cast<std::size_t>(j)];
-      const double h = delta_wing_half_thickness(s, x, y);
+      const double h = in_notch(x, y) ? notch_half_thickness(x) : delta_wing_half_thickness(s, x, y);
       for (int k = 0; k <= nk; ++k) {
         double z;
         if (k >= k_hi) {
@@ -224,8 +274,22 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
 
   // --- cells: the lattice minus the wing's cells
   const int j_lo = j_root - ns, j_hi = j_root + ns;  // wing: j in [j_lo, j_hi)
+  // The notch of a cut-out flap region (cells of the lattice, both sides): x from the notch face, |eta|
+  // between the notch sides.
+  const double x_notch = hinge - s.flaps.hinge_gap;
+  const double tol_x = 1e-9 * c, tol_eta = 1e-9;
+  std::vector<std::uint8_t> notch_i(static_cast<std::size_t>(ni), 0), notch_j(static_cast<std::size_t>(nj), 0);
+  if (cut) {
+    for (int i = 0; i < ni; ++i) notch_i[static_cast<std::size_t>(i)] = xs[static_cast<std::size_t>(i)] >= x_notch - tol_x;
+    const auto eta_node = [&](int j) { return std::abs(j - j_root) <= ns ? eta[static_cast<std::size_t>(std::abs(j - j_root))] : 2.0; };
+    for (int j = 0; j < nj; ++j) {
+      const double e0 = std::min(eta_node(j), eta_node(j + 1)), e1 = std::max(eta_node(j), eta_node(j + 1));
+      notch_j[static_cast<std::size_t>(j)] = e0 >= eta_notch_in - tol_eta && e1 <= eta_notch_out + tol_eta;
+    }
+  }
   const auto inside_wing = [&](int i, int j, int k) {
-    return i >= i_apex && i < i_te && j >= j_lo && j < j_hi && k >= k_lo && k < k_hi;
+    return i >= i_apex && i < i_te && j >= j_lo && j < j_hi && k >= k_lo && k < k_hi &&
+           !(notch_i[static_cast<std::size_t>(i)] && notch_j[static_cast<std::size_t>(j)]);
   };
   // Compact the node numbering to the nodes the kept cells use.
   std::vector<Index> renumber(nodes.size(), -1);
@@ -246,7 +310,7 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   const double y_flap_in = s.flaps.inner * b2, y_flap_out = s.flaps.outer * b2;
   enum { kWing = 0, kFlapPort = 1, kFlapStarboard = 2, kFarfield = 3 };
   const auto wall_patch = [&](const std::array<Index, 4>& fn) {
-    if (!s.flaps.enabled) return int{kWing};
+    if (!s.flaps.enabled || cut) return int{kWing};
     double cx = 0.0, cy = 0.0;
     for (Index n : fn) {
       cx += 0.25 * nodes[static_cast<std::size_t>(n)][0];

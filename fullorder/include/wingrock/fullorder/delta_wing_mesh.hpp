@@ -49,7 +49,7 @@ const char* to_string(MeshLevel level);
 //     [inner s - side_gap, outer s + side_gap] (s = span / 2) is not part of the wing (no wall faces there;
 //     its lattice cells stay, to be hole-cut by the flap's walls in the overset assembly), the notch's
 //     faces are "wing" wall, and the gaps between them and the flap (hinge_gap ahead of the hinge line,
-//     side_gap at each side edge) hold gap_cells lattice cells each. Needs a cropped wing whose notch lies
+//     side_gap at each side edge) hold hinge_gap_cells and side_gap_cells lattice cells. Needs a cropped wing whose notch lies
 //     aft of the tip kink (the lattice has constant-y lines there). Patches: "wing", "farfield" only.
 struct FlapSpec {
   bool enabled = false;
@@ -60,7 +60,10 @@ struct FlapSpec {
   bool cut_out = false;         // see above
   double hinge_gap = 0.003;     // m, cut_out: notch face ahead of the hinge line; > 0
   double side_gap = 0.003;      // m, cut_out: notch sides beyond the flap's side edges; > 0
-  int gap_cells = 4;            // cut_out: lattice cells across each gap at the coarse level; in [2, 16]
+  // cut_out: lattice cells across the hinge gap and across each side gap at the coarse level; in [2, 16].
+  // The hinge gap needs more: the flap grid's side there swings with the deflection (flap_mesh.hpp).
+  int hinge_gap_cells = 6;
+  int side_gap_cells = 4;
 };
 
 // The far-field box in root chords from the wing: upstream of the apex, downstream of the trailing edge,

@@ -22,11 +22,12 @@
 // Grid (H lattice, like delta_wing_mesh): a box x_f in [-(hinge_gap - gap_margin), L + downstream],
 // y_f in [inner s - side_gap + gap_margin, outer s + side_gap - gap_margin], |z_f| <= vertical, mapped
 // so the flap surface lies on lattice surfaces; the lattice cells inside the flap are removed. The box
-// starts inside the gaps (gap_margin from the wing's notch faces, more than the leading-edge corner moves
-// at the largest deflection), so at any deflection up to max_deflection_deg no flap cell lies in the wing
-// and the wing's cells next to its notch faces keep their wall. The gaps hold gap_cells cells across
-// them (uniform) so that, with the wing's cut-out lattice, each grid has its field cells, two fringe
-// layers and its wall holes across the gap.
+// starts inside the gaps, gap_margin from the wing's notch faces (more than the box side in the hinge gap
+// swings at max_deflection_deg), so no flap cell reaches into the wing and the wing's cells next to its
+// notch faces stay field cells with their wall. Across the part of each gap inside the box the grid has
+// twice the wing lattice's cells across that gap (flaps.hinge_gap_cells, side_gap_cells), uniform: across a
+// gap the wing keeps its field cells at its notch face and the flap grid its own at the flap, each with
+// two fringe layers before its cells inside the other body (zero orphans, no fringe defects; tested).
 // Patches: "flap" (the flap's whole surface, a wall) and "overset" (the six sides of the box: the
 // component's outer boundary, BoundaryKind::overset).
 // Levels: coarse / medium / fine double the cells per direction; wall_spacing halves per level.
@@ -48,11 +49,11 @@ struct FlapMeshSpec {
   DeltaWingSpec wing;                 // its flaps must be enabled (their geometry is used); validated
   FlapSide side = FlapSide::starboard;
   MeshLevel level = MeshLevel::coarse;
-  double wall_spacing = 0.00025;      // m, first cell height on the flap's upper and lower faces at coarse
-  double gap_margin = 0.0007;         // m, box side to the wing's notch face; in (0, min(gaps) / 2)
-  double downstream = 0.02;           // m, box aft of the trailing edge; > 0
-  double vertical = 0.02;             // m, box half-height from the mid-plane; > 2 thickness... see validate
-  double max_deflection_deg = 10.0;   // the leading-edge corners must stay gap_margin / 2 off the notch face
+  double wall_spacing = 0.00025;      // m, first cell height on the flap's upper and lower faces at coarse; (0, t / 10)
+  double gap_margin = 0.0008;         // m, box side to the wing's notch faces; in (1.2 h0 sin(max_deflection), gap / 2)
+  double downstream = 0.035;          // m, box aft of the trailing edge; in (0, 2 L)
+  double vertical = 0.02;             // m, box half-height from the mid-plane; in (thickness at the hinge, 2 L)
+  double max_deflection_deg = 7.0;    // |eta| the grid is made for (the box side in the hinge gap swings); [0, 45)
   std::string validate() const;       // empty when valid; else names the option and the violated constraint
 };
 
@@ -66,5 +67,8 @@ RigidTransform flap_hinge_pose(const DeltaWingSpec& wing, FlapSide side);
 
 // The flap grid in the flap frame. Throws MeshError naming the option for an invalid spec.
 Mesh flap_mesh(const FlapMeshSpec& spec);
+// The same grid placed in the wing frame by flap_hinge_pose (the reference placement of a flap component
+// whose motion node rotates it about the hinge line, in the wing's frame).
+Mesh flap_mesh_in_wing_frame(const FlapMeshSpec& spec);
 
 }  // namespace wingrock::fullorder
