@@ -14,6 +14,7 @@
 
 #include "manufactured_solution.hpp"
 #include "wingrock/fullorder/block_mesh.hpp"
+#include "wingrock/fullorder/boundary_face_gradients.hpp"
 #include "wingrock/fullorder/pseudo_time_solver.hpp"
 #include "wingrock/fullorder/viscous_flux.hpp"
 
@@ -292,6 +293,13 @@ TEST(FlowMmsStudy, DISABLED_ViscousFaceFluxError) {
     double err[3][2][5] = {}, mag[3][5] = {};
     int count[3] = {};
     const auto centres = mesh.cell_centroids();
+    std::vector<bool> data_faces;
+    for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f)
+      data_faces.push_back(ns.boundary_of_face(f).kind == BoundaryKind::prescribed);
+    const BoundaryFaceGradients fit(mesh, LeastSquaresGradients(mesh, options.gradient_stencil), data_faces);
+    std::vector<FlowVector> exact_w;
+    for (Index c = 0; c < mesh.num_cells(); ++c)
+      exact_w.push_back(test::manufactured_primitive(centres[static_cast<std::size_t>(c)][0], centres[static_cast<std::size_t>(c)][1], kLength));
     auto exact_grad = [&](const Vec3& x) {
       const auto ge = test::manufactured_velocity_temperature_gradient(x[0], x[1], kLength, gas);
       VelocityTemperatureGradient g;
@@ -310,6 +318,14 @@ TEST(FlowMmsStudy, DISABLED_ViscousFaceFluxError) {
       FlowVector disc;
       for (int k = 0; k < 5; ++k) disc[k] = (euler.face_fluxes()[fi][k] - ns.face_fluxes()[fi][k]) / area;
       FlowVector alt = exact;
+      if (kind == 1 && fit.has(f - mesh.num_interior_faces())) {
+        // The quadratic boundary-face fit on the exact data.
+        const FlowGradient gq = fit.compute(f - mesh.num_interior_faces(), exact_w, outside);
+        VelocityTemperatureGradient g;
+        for (std::size_t i = 0; i < 3; ++i) g[i] = gq[1 + i];
+        for (int d = 0; d < 3; ++d) g[3][d] = (gq[4][d] - wf[4] / wf[0] * gq[0][d]) / (wf[0] * gas.gas_constant);
+        alt = viscous_flux({wf[1], wf[2], wf[3]}, g, nrm, mu, kcond);
+      }
       if (kind == 0) {
         const auto o = static_cast<std::size_t>(mesh.face_owner(f)), nb = static_cast<std::size_t>(mesh.face_neighbour(f));
         const FlowVector wo = test::manufactured_primitive(centres[o][0], centres[o][1], kLength);
@@ -331,12 +347,31 @@ TEST(FlowMmsStudy, DISABLED_ViscousFaceFluxError) {
         mag[kind][k] += exact[k] * exact[k];
       }
     }
+    // Cell gradient errors of u and v (the four in-plane components), rms over cells away from the
+    // prescribed sides.
+    {
+      double e = 0.0, m = 0.0;
+      int cells = 0;
+      for (Index c = 0; c < mesh.num_cells(); ++c) {
+        const auto ci = static_cast<std::size_t>(c);
+        const Vec3& x = centres[ci];
+        if (x[0] < 0.1 || x[0] > 0.9 || x[1] < 0.1 || x[1] > 0.9) continue;
+        const auto ge = exact_grad(x);
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j) {
+            e += std::pow(ns.gradients()[ci][1 + i][j] - ge[static_cast<std::size_t>(i)][j], 2);
+            m += ge[static_cast<std::size_t>(i)][j] * ge[static_cast<std::size_t>(i)][j];
+          }
+        ++cells;
+      }
+      std::printf("  velocity gradient error rms / rms exact, cells away from the prescribed sides: %.3e\n", std::sqrt(e / m));
+    }
     const char* names[3] = {"interior", "prescribed", "symmetry"};
     for (int kind = 0; kind < 3; ++kind) {
       std::printf("  %-10s faces %6d  rms err (x-mom y-mom z-mom energy):", names[kind], count[kind]);
       for (int k = 1; k < 5; ++k) std::printf(" %.3e", std::sqrt(err[kind][0][k] / count[kind]));
-      if (kind == 0) {
-        std::printf("  | exact cell grads:");
+      if (kind <= 1) {
+        std::printf(kind == 0 ? "  | exact cell grads:" : "  | quadratic fit:");
         for (int k = 1; k < 5; ++k) std::printf(" %.3e", std::sqrt(err[kind][1][k] / count[kind]));
       }
       std::printf("  | rms exact:");
