@@ -32,6 +32,21 @@ std::vector<bool> symmetry_faces(const Mesh& mesh, const std::vector<PatchBounda
   return use;
 }
 
+// Boundary faces whose face state is data (prescribed): their viscous face gradients come from a quadratic
+// fit anchored at that state (boundary_face_gradients.hpp). Far-field faces keep the one-sided gradient
+// until the fit is verified on the stretched far-field cells of the RANS cases.
+std::vector<bool> data_faces(const Mesh& mesh, const std::vector<PatchBoundary>& boundaries) {
+  std::vector<bool> use(static_cast<std::size_t>(mesh.num_faces() - mesh.num_interior_faces()), false);
+  for (const PatchBoundary& b : boundaries) {
+    if (b.kind != BoundaryKind::prescribed) continue;
+    for (const BoundaryPatch& p : mesh.patches())
+      if (p.name == b.patch)
+        for (Index f = p.first_face; f < p.first_face + p.num_faces; ++f)
+          use[static_cast<std::size_t>(f - mesh.num_interior_faces())] = true;
+  }
+  return use;
+}
+
 }  // namespace
 
 FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& free_stream,
@@ -90,6 +105,7 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
   const double c_inf = sound_speed(free_stream, gas.gamma);
   const double vref = std::max(speed, 0.1 * c_inf);
   limiter_.scale = {free_stream[0], vref, vref, vref, free_stream[4]};
+  if (options.model == FlowModel::navier_stokes) face_gradients_ = BoundaryFaceGradients(mesh, gradients_, data_faces(mesh, boundaries));
   w_.resize(static_cast<std::size_t>(nc));
   psi_.assign(static_cast<std::size_t>(nc), FlowVector{1, 1, 1, 1, 1});
   grad_.resize(static_cast<std::size_t>(nc));
@@ -148,6 +164,8 @@ void FlowResidual::update_geometry() {
   gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, {}, symmetry_faces(mesh_, boundary_of_patch_));
   interior_gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, symmetry_faces(mesh_, boundary_of_patch_),
                                               symmetry_faces(mesh_, boundary_of_patch_));
+  if (options_.model == FlowModel::navier_stokes)
+    face_gradients_ = BoundaryFaceGradients(mesh_, gradients_, data_faces(mesh_, boundary_of_patch_));
 }
 
 namespace {
@@ -293,6 +311,11 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
       temperature = t_face;
       const BoundaryKind kind = boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])].kind;
       heat_flux = kind == BoundaryKind::farfield || kind == BoundaryKind::prescribed;
+      if (face_gradients_.has(static_cast<Index>(b))) {  // O(h^2) at the face centroid, not O(h)
+        const FlowGradient gf = face_gradients_.compute(static_cast<Index>(b), w_, boundary_face_);
+        for (int i = 0; i < 3; ++i) g[static_cast<std::size_t>(i)] = gf[static_cast<std::size_t>(1 + i)];
+        for (int d = 0; d < 3; ++d) g[3][d] = (gf[4][d] - wf[4] / wf[0] * gf[0][d]) / (wf[0] * gas_constant);
+      }
     }
     const double mu = laminar_viscosity(gas_, temperature);
     const double mu_t = face_eddy_viscosity(f);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "wingrock/fullorder/boundary_conditions.hpp"
+#include "wingrock/fullorder/boundary_face_gradients.hpp"
 #include "wingrock/fullorder/convective_flux.hpp"
 #include "wingrock/fullorder/gas.hpp"
 #include "wingrock/fullorder/gradients.hpp"
@@ -113,6 +114,7 @@ class FlowResidual {
   std::unique_ptr<ConvectiveFlux> flux_;
   LeastSquaresGradients gradients_;          // every boundary face
   LeastSquaresGradients interior_gradients_;  // symmetry faces only (first pass)
+  BoundaryFaceGradients face_gradients_;      // Navier-Stokes: face gradients at prescribed faces
   VenkatakrishnanLimiter limiter_;
   std::vector<Vec3> unit_normal_;
   std::vector<double> face_area_;
