@@ -185,16 +185,19 @@ void compare(int ni, int nj, int nk, int k_near, int overlap, int max_iterations
   EXPECT_NEAR(over.CD, single.CD, 0.005 * std::abs(single.CL));
 }
 
-// Studies (the coarse pair alone takes 25-145 s wall here under load: too slow for ctest); run:
+// ctest: the coarse lattice with the near-body grid 12 of 16 layers deep (the interface at 3/4 of the
+// channel height; 15-80 s wall here depending on the load, 3 s CPU per run at a quiet moment).
+TEST(OversetVsSingleGrid, BumpChannelForcesAgreeWithADeepNearBodyGrid) { compare(48, 4, 16, 12, 4, 300); }
+
+// Studies: the family with the interface at half the channel height (coarse 48x4x16 -> 0.53 % in CL, over
+// the tolerance; medium, finer within it), and the coarse pair on a coincident background lattice. Run:
 //   build-<you>/tests/fullorder_overset_single_grid_test --gtest_also_run_disabled_tests --gtest_filter='*Coarse*'
-// and likewise *Medium* (3.4x the cells), *Finer* (8x), *Coincident*, *DeepNearBody*.
+// and likewise *Medium* (3.4x the cells), *Finer* (8x), *Coincident*.
 TEST(OversetVsSingleGrid, DISABLED_CoarseBumpChannelForcesAgree) { compare(48, 4, 16, 8, 4, 300); }
 TEST(OversetVsSingleGrid, DISABLED_MediumBumpChannelForcesAgree) { compare(72, 6, 24, 12, 4, 400); }
 TEST(OversetVsSingleGrid, DISABLED_FinerBumpChannelForcesAgree) { compare(96, 8, 32, 16, 5, 600); }
-// Variants that separate the interface error from the lattice difference (coincident background lattice;
-// a deeper near-body grid).
+// The interface error alone (the background lattice coincident with the single grid's).
 TEST(OversetVsSingleGrid, DISABLED_CoincidentLatticeBumpChannel) { compare(48, 4, 16, 8, 4, 300, 0.0, 0.0); }
-TEST(OversetVsSingleGrid, DISABLED_DeepNearBodyBumpChannel) { compare(48, 4, 16, 12, 4, 300); }
 
 }  // namespace
 }  // namespace wingrock::fullorder
