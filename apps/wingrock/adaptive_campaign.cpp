@@ -281,7 +281,8 @@ Evaluation evaluate(const CampaignPlan& plan, const fs::path& dir, int round, co
 }
 
 // Rules (a) and (b) of adaptive_campaign.hpp: the sets of round `round` from the evaluation of round - 1.
-std::vector<AdaptiveChosenSet> decide(const Evaluation& e, int round, const AdaptiveOptions& a, const Templates& t) {
+std::vector<AdaptiveChosenSet> decide(const Evaluation& e, int round, const AdaptiveOptions& a, const Templates& t,
+                                      const std::vector<std::pair<double, double>>& run_before) {
   std::vector<AdaptiveChosenSet> sets;
   const std::string r = "r" + std::to_string(round) + "_";
   const double h = e.hopf_deg, sg = e.sigma_deg;
@@ -293,7 +294,9 @@ std::vector<AdaptiveChosenSet> decide(const Evaluation& e, int round, const Adap
       if ((n.alpha_deg - h) * side >= 0.0) nearest = std::min(nearest, std::abs(n.alpha_deg - h));
     const double gap = std::max(2.0 * a.k_sigma * sg, a.min_node_spacing_deg);
     if (nearest <= gap) continue;
-    const double alpha = std::round((h + side * a.k_sigma * sg) / a.alpha_resolution_deg) * a.alpha_resolution_deg;
+    // a multiple of the resolution, written as its shortest decimal (26, not 26.000000000000004)
+    const double alpha =
+        std::stod(short_text(std::round((h + side * a.k_sigma * sg) / a.alpha_resolution_deg) * a.alpha_resolution_deg));
     bool exists = false;
     for (const Node& n : e.nodes) exists = exists || std::abs(n.alpha_deg - alpha) < 1e-6;
     for (const AdaptiveChosenSet& c : sets) exists = exists || std::abs(c.theta_deg - alpha) < 1e-6;
@@ -312,22 +315,41 @@ std::vector<AdaptiveChosenSet> decide(const Evaluation& e, int round, const Adap
                         std::string(why) + "; its forced oscillations (the first forced set's amplitudes x frequencies)"};
     sets.push_back(f);
   }
-  // (b) the nodes carrying most of sigma^2 at their least certain frequency
+  // (b) the nodes carrying most of sigma^2, at their least certain frequencies not yet run there (a
+  // deterministic CFD case run twice adds no information, so no condition is repeated)
   std::vector<const Node*> ranked;
   for (const Node& n : e.nodes) ranked.push_back(&n);
   std::stable_sort(ranked.begin(), ranked.end(), [](const Node* x, const Node* y) { return x->share > y->share; });
   for (int k = 0; k < a.nodes_per_round && k < static_cast<int>(ranked.size()); ++k) {
     const Node& n = *ranked[static_cast<std::size_t>(k)];
     if (n.share < 0.01 || e.frequencies_Hz.empty()) break;
-    const auto best = std::max_element(n.frequency_variance.begin(), n.frequency_variance.end());
-    if (best == n.frequency_variance.end() || !(*best > 0.0)) continue;
-    const double f = e.frequencies_Hz[static_cast<std::size_t>(best - n.frequency_variance.begin())];
-    char why[512];
+    std::vector<std::size_t> order(e.frequencies_Hz.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return n.frequency_variance[x] > n.frequency_variance[y]; });
+    std::vector<double> chosen;
+    std::string variances;
+    for (std::size_t m : order) {
+      if (static_cast<int>(chosen.size()) >= a.frequencies_per_node) break;
+      const double f = e.frequencies_Hz[m];
+      bool done = false;
+      for (const auto& [alpha, freq] : run_before)
+        done = done || (std::abs(alpha - n.alpha_deg) < 1e-6 && std::abs(freq - f) <= 1e-9 * f);
+      if (done || !(n.frequency_variance[m] > 0.0)) continue;
+      chosen.push_back(f);
+      char v[96];
+      std::snprintf(v, sizeof v, "%s%s Hz (%.3g)", variances.empty() ? "" : ", ", short_text(f).c_str(), n.frequency_variance[m]);
+      variances += v;
+    }
+    if (chosen.empty()) continue;  // every candidate already run at this node
+    char why[768];
     std::snprintf(why, sizeof why,
-                  "rule (b): the node at alpha %s deg carries %.1f %% of sigma^2; its lag-model response is least "
-                  "certain at %s Hz of the candidates (prediction variance %.3g of H(f), per rad^2)",
-                  short_text(n.alpha_deg).c_str(), 100.0 * n.share, short_text(f).c_str(), *best);
-    sets.push_back(AdaptiveChosenSet{r + "refine_a" + name_tag(n.alpha_deg), "forced", n.alpha_deg, {f}, forced_per_set, why});
+                  "rule (b): the node at alpha %s deg carries %.1f %% of sigma^2; the lag model's small-amplitude "
+                  "response there is least certain, among the candidates not yet run at this node, at %s "
+                  "(prediction variance of H(f), per rad^2)",
+                  short_text(n.alpha_deg).c_str(), 100.0 * n.share, variances.c_str());
+    sets.push_back(AdaptiveChosenSet{r + "refine_a" + name_tag(n.alpha_deg), "forced", n.alpha_deg, chosen,
+                                     forced_per_set * static_cast<int>(chosen.size()), why});
   }
   return sets;
 }
@@ -411,7 +433,10 @@ void declare_adaptive_options(OptionTable& t) {
                         "rule (b): alpha nodes with the largest share of sigma^2 that get forced cases each round",
                         in_range(0, 100)));
   t.declare(optional_option_spec("adaptive.frequencies_Hz", T::number_array, "Hz",
-                                 "rule (b): candidate frequencies (default: the first forced set's)", greater_than(0.0)));
+                                 "rule (b): candidate frequencies (default: 8 log-spaced over the first forced set's range)",
+                                 greater_than(0.0)));
+  t.declare(option_spec("adaptive.frequencies_per_node", T::integer, std::int64_t{2}, "",
+                        "rule (b): new frequencies per refined node and round", in_range(1, 100)));
   t.declare(option_spec("adaptive.fd_relative_step", T::number, 1e-3, "",
                         "sensitivity step of the Hopf alpha, x each parameter's standard error", in_range(1e-8, 1.0)));
   t.declare(option_spec("adaptive.executor", T::choice, std::string("cfd"), "",
@@ -482,6 +507,7 @@ AdaptiveOptions read_adaptive_options(const fs::path& file) {
   a.min_node_spacing_deg = o.number("adaptive.min_node_spacing_deg");
   a.nodes_per_round = static_cast<int>(o.integer("adaptive.nodes_per_round"));
   if (o.has("adaptive.frequencies_Hz")) a.frequencies_Hz = o.numbers("adaptive.frequencies_Hz");
+  a.frequencies_per_node = static_cast<int>(o.integer("adaptive.frequencies_per_node"));
   a.fd_relative_step = o.number("adaptive.fd_relative_step");
   a.executor = o.string("adaptive.executor");
   if (o.has("adaptive.model")) {
@@ -542,7 +568,18 @@ AdaptiveSummary run_adaptive_campaign(const fs::path& campaign_file, const fs::p
     throw UsageError(e.what());
   }
   const Templates templates = read_templates(o, campaign_file);
-  const std::vector<double> frequencies = a.frequencies_Hz.empty() ? templates.frequency_Hz : a.frequencies_Hz;
+  // Default candidates: 8 log-spaced from the forced set's lowest to its highest frequency (rounded to
+  // 3 significant digits), so rule (b) has conditions the campaign has not run yet.
+  std::vector<double> frequencies = a.frequencies_Hz;
+  if (frequencies.empty()) {
+    const auto [lo, hi] = std::minmax_element(templates.frequency_Hz.begin(), templates.frequency_Hz.end());
+    const int count = *hi > *lo ? 8 : 1;
+    for (int i = 0; i < count; ++i) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.3g", *lo * std::pow(*hi / *lo, count > 1 ? i / double(count - 1) : 0.0));
+      frequencies.push_back(std::stod(b));
+    }
+  }
 
   CaseRunner runner;
   std::string source = "fullorder", description_note;
@@ -606,7 +643,12 @@ AdaptiveSummary run_adaptive_campaign(const fs::path& campaign_file, const fs::p
         const json j = json::parse(read_text(next_json), nullptr, false);
         if (j.is_object() && j.contains("sets")) round.next = sets_from_json(j["sets"]);
       } else {
-        round.next = decide(e, n + 1, a, templates);
+        // (alpha deg, frequency Hz) of the forced cases planned so far, from their names (..._f<Hz>)
+        std::vector<std::pair<double, double>> run_before;
+        for (const CampaignCase& c : plan.cases)
+          if (c.kind == "forced" && c.name.rfind("_f") != std::string::npos)
+            run_before.emplace_back(c.theta * kDegPerRad, std::stod(c.name.substr(c.name.rfind("_f") + 2)));
+        round.next = decide(e, n + 1, a, templates, run_before);
         int added = 0;
         for (const auto& s : round.next) added += s.cases;
         if (round.next.empty()) stop = "nothing_to_add";

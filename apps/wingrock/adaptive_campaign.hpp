@@ -25,7 +25,8 @@
 //       forced set (template amplitudes x frequencies), so the lag fit has a complete group there;
 //   (b) frequency where the lag model is least certain: the nodes_per_round existing nodes with the
 //       largest share of sigma^2 (shares >= 1 %) each get a forced set (template amplitudes) at the
-//       candidate frequency f maximising the prediction variance J Sigma_k J^T of the lag model's
+//       frequencies_per_node candidate frequencies not yet run at that node (a deterministic CFD case
+//       repeated adds nothing) with the largest prediction variance J Sigma_k J^T of the lag model's
 //       small-amplitude response H(f) = S (1 - i w tau2) / (1 + i w tau1) + i w Clp b / (2V), w = 2 pi f,
 //       S the static slope at phi = 0 from the two table nodes around it, J = d(Re H, Im H)/d(tau1, tau2,
 //       Clp, those two nodes) (variance = trace of the 2 x 2 covariance of (Re H, Im H)).
@@ -62,7 +63,8 @@ struct AdaptiveOptions {
   double alpha_resolution_deg = 0.05; // deg, > 0: new node angles are multiples of it
   double min_node_spacing_deg = 0.25; // deg, >= 0
   int nodes_per_round = 2;            // nodes refined by rule (b) per round, >= 0
-  std::vector<double> frequencies_Hz; // candidates of rule (b), each > 0; empty: the forced template's
+  std::vector<double> frequencies_Hz; // candidates of rule (b), each > 0; empty: 8 log-spaced over the template's
+  int frequencies_per_node = 2;       // rule (b): new frequencies per refined node and round, >= 1
   double fd_relative_step = 1e-3;     // sensitivity step (x standard error), as uncertainty.fd_relative_step
   std::string executor = "cfd";       // "cfd" | "model"
   std::filesystem::path model;        // executor = "model": the model file (resolved)
