@@ -26,3 +26,4 @@ wingrock_module_tests(apps wingrock_cli)
 wingrock_module_tests(auto wingrock_cli)
 # The campaign tests start the program itself (kill -9, mpirun).
 add_dependencies(apps_campaign_command_test wingrock)
+add_dependencies(apps_adaptive_campaign_test wingrock)
