@@ -91,6 +91,10 @@ void declare_unsteady_options(OptionTable& t) {
                           "initial pseudo-time CFL of every inner solve; default 50 (solver.cfl_max, growth and GMRES "
                           "settings apply)",
                           greater_than(0)));
+  t.declare(optional_option_spec("time.initial_state", T::string, "",
+                                 "start from the flow (and turbulence) state of another run's unsteady checkpoint.h5 "
+                                 "on the same composite mesh (relative to the case file), e.g. a run with the body held; "
+                                 "the time levels start afresh (BDF1 first step); absent: the free stream"));
   t.declare(option_spec("time.inner_residual_floor", T::number, 0.0, "m^2",
                     "inner solves also stop below this scaled residual (0 = off; for flows that start at round-off)",
                     at_least(0)));
@@ -449,6 +453,11 @@ void finish_unsteady_case(SolveCase& c) {
   if (kind == "forced" && !(recorded && recorded->law.kind == fo::MotionLawKind::fourier && !recorded->law.sin_coefficients.empty()))
     fail_key(c, "output.record_kind", "forced records need a fourier law with a sine amplitude on the recorded node");
   u.record_kind = kind;
+  if (o.has("time.initial_state")) {
+    std::filesystem::path path = o.string("time.initial_state");
+    if (path.empty()) fail_key(c, "time.initial_state", "expected a checkpoint file, got an empty string");
+    u.initial_state = path.is_relative() ? c.directory / path : path;
+  }
   u.record_name = o.has("output.record_name") ? o.string("output.record_name") : c.file.stem().string();
   if (u.record_name.empty()) u.record_name = "run";
   for (char& ch : u.record_name)

@@ -45,6 +45,7 @@ struct UnsteadyCase {
   int snapshot_interval = 0;              // steps; 0 = only the final state
   int checkpoint_interval = 0;            // steps; 0 = only at the end
   int progress_interval = 1;              // steps
+  std::filesystem::path initial_state;    // time.initial_state resolved; empty = the free stream
   bool overset() const { return components.size() > 1; }
 };
 

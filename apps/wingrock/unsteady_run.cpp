@@ -234,7 +234,31 @@ int run_unsteady_solve(const SolveSettings& s, const CommandContext& context, So
     history = read_history(history_path, first_step);
     say("resuming at step " + std::to_string(first_step) + " (t = " + format_number(sim->time()) + " s) from " +
         checkpoint_path.string());
+  } else if (!c.unsteady.initial_state.empty()) {
+    // U^0 from another run on the same composite mesh (e.g. the body held at the start angle).
+    const fs::path& from = c.unsteady.initial_state;
+    fo::UnsteadyCheckpoint start;
+    try {
+      start = fo::read_unsteady_checkpoint(from);
+    } catch (const fo::CheckpointError& e) {
+      throw UsageError("time.initial_state: " + std::string(e.what()));
+    }
+    if (start.mesh_fingerprint != fingerprint)
+      throw UsageError("time.initial_state: " + from.string() + " was written for another mesh (" + start.mesh_fingerprint +
+                       ", this case: " + fingerprint + ")");
+    fo::UnsteadySimulationState state = sim->state();
+    if (start.state.u.size() != state.u.size() || start.state.turbulence.size() != state.turbulence.size())
+      throw UsageError("time.initial_state: " + from.string() + " holds " + std::to_string(start.state.u.size()) +
+                       " flow states and " + std::to_string(start.state.turbulence.size()) +
+                       " turbulence values; this case needs " + std::to_string(state.u.size()) + " and " +
+                       std::to_string(state.turbulence.size()) + " (another flow model?)");
+    state.u = std::move(start.state.u);
+    state.turbulence = std::move(start.state.turbulence);
+    sim->restore(state);
+    say("starting from the flow state of " + from.string() + " (step " + std::to_string(start.state.dual_time.step) +
+        " of that run)");
   }
+
 
   fs::create_directories(dir);
   write_text_atomically(dir / "case.toml", "# wingrock solve: the resolved case (every option, defaults included)\n" + resolved);

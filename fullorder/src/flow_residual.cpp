@@ -105,6 +105,7 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
   const double c_inf = sound_speed(free_stream, gas.gamma);
   const double vref = std::max(speed, 0.1 * c_inf);
   limiter_.scale = {free_stream[0], vref, vref, vref, free_stream[4]};
+  limiter_.set_geometry(mesh);
   if (options.model == FlowModel::navier_stokes) face_gradients_ = BoundaryFaceGradients(mesh, gradients_, data_faces(mesh, boundaries));
   w_.resize(static_cast<std::size_t>(nc));
   psi_.assign(static_cast<std::size_t>(nc), FlowVector{1, 1, 1, 1, 1});
@@ -164,6 +165,7 @@ void FlowResidual::update_geometry() {
   gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, {}, symmetry_faces(mesh_, boundary_of_patch_));
   interior_gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, symmetry_faces(mesh_, boundary_of_patch_),
                                               symmetry_faces(mesh_, boundary_of_patch_));
+  limiter_.set_geometry(mesh_);
   if (options_.model == FlowModel::navier_stokes)
     face_gradients_ = BoundaryFaceGradients(mesh_, gradients_, data_faces(mesh_, boundary_of_patch_));
 }

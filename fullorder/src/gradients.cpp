@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Dense>
@@ -167,50 +168,67 @@ void LeastSquaresGradients::compute(const Mesh& mesh, std::span<const FlowVector
   }
 }
 
+void VenkatakrishnanLimiter::set_geometry(const Mesh& mesh) {
+  const Index nf = mesh.num_faces(), ni = mesh.num_interior_faces();
+  const auto nc = static_cast<std::size_t>(mesh.num_cells());
+  cell_face_offsets_.assign(nc + 1, 0);
+  for (Index f = 0; f < nf; ++f) {
+    ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_owner(f)) + 1];
+    if (f < ni) ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_neighbour(f)) + 1];
+  }
+  for (std::size_t c = 0; c < nc; ++c) cell_face_offsets_[c + 1] += cell_face_offsets_[c];
+  cell_faces_.resize(static_cast<std::size_t>(cell_face_offsets_.back()));
+  std::vector<Index> fill(cell_face_offsets_.begin(), cell_face_offsets_.end() - 1);
+  for (Index f = 0; f < nf; ++f) {
+    cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_owner(f))]++)] = f;
+    if (f < ni) cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_neighbour(f))]++)] = f;
+  }
+  eps2_unit_.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) eps2_unit_[c] = std::pow(k * (std::cbrt(mesh.cell_volumes()[c]) / length), 3);
+}
+
 void VenkatakrishnanLimiter::compute(const Mesh& mesh, std::span<const FlowVector> w,
                                      std::span<const FlowVector> boundary_values,
                                      std::span<const FlowGradient> gradients, std::span<FlowVector> out) const {
-  const Index nf = mesh.num_faces(), ni = mesh.num_interior_faces();
-  std::vector<FlowVector> lo(w.begin(), w.end()), hi(w.begin(), w.end());
-  auto widen = [&](std::size_t c, const FlowVector& v) {
-    for (int k = 0; k < kFlowVariables; ++k) {
-      lo[c][k] = std::min(lo[c][k], v[k]);
-      hi[c][k] = std::max(hi[c][k], v[k]);
-    }
-  };
-  for (Index f = 0; f < nf; ++f) {
-    const auto o = static_cast<std::size_t>(mesh.face_owner(f));
-    if (f < ni) {
-      const auto n = static_cast<std::size_t>(mesh.face_neighbour(f));
-      widen(o, w[n]);
-      widen(n, w[o]);
-    } else {
-      widen(o, boundary_values[static_cast<std::size_t>(f - ni)]);
-    }
-  }
-  for (FlowVector& psi : out) psi.fill(1.0);
+  const Index ni = mesh.num_interior_faces(), nc = mesh.num_cells();
+  if (eps2_unit_.size() != static_cast<std::size_t>(nc))
+    throw std::logic_error("VenkatakrishnanLimiter::compute: set_geometry(mesh) was not called for this mesh");
   const auto centres = mesh.cell_centroids();
   const auto faces = mesh.face_centroids();
-  auto limit = [&](std::size_t c, const Vec3& xf) {
-    const double h = std::cbrt(mesh.cell_volumes()[c]) / length;
-    const double eps2_unit = std::pow(k * h, 3);
-    const Vec3 dx = difference(xf, centres[c]);
-    for (int v = 0; v < kFlowVariables; ++v) {
-      const Vec3& g = gradients[c][v];
-      const double d2 = g[0] * dx[0] + g[1] * dx[1] + g[2] * dx[2];
-      if (d2 == 0.0) continue;
-      const double d1 = d2 > 0.0 ? hi[c][v] - w[c][v] : lo[c][v] - w[c][v];
-      const double eps2 = eps2_unit * scale[v] * scale[v];
-      // psi = (d1^2 + eps^2 + 2 d1 d2) / (d1^2 + 2 d2^2 + d1 d2 + eps^2)   (d1, d2 of equal sign)
-      const double num = (d1 * d1 + eps2) + 2.0 * d1 * d2;
-      const double den = d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + eps2;
-      const double psi = den > 0.0 ? num / den : 1.0;
-      out[c][v] = std::min(out[c][v], std::clamp(psi, 0.0, 1.0));
+#pragma omp parallel for schedule(static)
+  for (Index ci = 0; ci < nc; ++ci) {
+    const auto c = static_cast<std::size_t>(ci);
+    const Index begin = cell_face_offsets_[c], end = cell_face_offsets_[c + 1];
+    // The neighbours' range (face neighbours and boundary face states), including the cell itself.
+    FlowVector lo = w[c], hi = w[c];
+    for (Index p = begin; p < end; ++p) {
+      const Index f = cell_faces_[static_cast<std::size_t>(p)];
+      const Index o = mesh.face_owner(f);
+      const FlowVector* v = f >= ni ? &boundary_values[static_cast<std::size_t>(f - ni)]
+                                    : &w[static_cast<std::size_t>(o == ci ? mesh.face_neighbour(f) : o)];
+      for (int q = 0; q < kFlowVariables; ++q) {
+        lo[q] = std::min(lo[q], (*v)[q]);
+        hi[q] = std::max(hi[q], (*v)[q]);
+      }
     }
-  };
-  for (Index f = 0; f < nf; ++f) {
-    limit(static_cast<std::size_t>(mesh.face_owner(f)), faces[static_cast<std::size_t>(f)]);
-    if (f < ni) limit(static_cast<std::size_t>(mesh.face_neighbour(f)), faces[static_cast<std::size_t>(f)]);
+    FlowVector psi_c{1.0, 1.0, 1.0, 1.0, 1.0};
+    for (Index p = begin; p < end; ++p) {
+      const Index f = cell_faces_[static_cast<std::size_t>(p)];
+      const Vec3 dx = difference(faces[static_cast<std::size_t>(f)], centres[c]);
+      for (int v = 0; v < kFlowVariables; ++v) {
+        const Vec3& g = gradients[c][v];
+        const double d2 = g[0] * dx[0] + g[1] * dx[1] + g[2] * dx[2];
+        if (d2 == 0.0) continue;
+        const double d1 = d2 > 0.0 ? hi[v] - w[c][v] : lo[v] - w[c][v];
+        const double eps2 = eps2_unit_[c] * scale[v] * scale[v];
+        // psi = (d1^2 + eps^2 + 2 d1 d2) / (d1^2 + 2 d2^2 + d1 d2 + eps^2)   (d1, d2 of equal sign)
+        const double num = (d1 * d1 + eps2) + 2.0 * d1 * d2;
+        const double den = d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + eps2;
+        const double psi = den > 0.0 ? num / den : 1.0;
+        psi_c[v] = std::min(psi_c[v], std::clamp(psi, 0.0, 1.0));
+      }
+    }
+    out[c] = psi_c;
   }
 }
 

@@ -581,6 +581,11 @@ CellConstraint OversetAssembly::constraint() const {
     interpolate(u);
     if (!turbulence.empty()) interpolate(turbulence, turbulence.size() / roles_.size());
   };
+  // The linear map of interpolate() (receptors and orphans; holes stay frozen) for implicit coupling.
+  c.rows = stencils_.receptors;
+  c.offsets = stencils_.offsets;
+  c.cells = stencils_.donor_cells;
+  c.weights = stencils_.weights;
   return c;
 }
 

@@ -50,6 +50,17 @@ void PseudoTimeSolver::set_constraint(CellConstraint constraint) {
       throw std::invalid_argument("set_constraint: one flag per cell expected");
     if (!constraint.apply) throw std::invalid_argument("set_constraint: the apply callback is missing");
   }
+  const std::size_t nc = static_cast<std::size_t>(residual_.mesh().num_cells());
+  if (constraint.offsets.size() != constraint.rows.size() + 1 || constraint.offsets.front() != 0 ||
+      constraint.cells.size() != constraint.weights.size() ||
+      static_cast<std::size_t>(constraint.offsets.back()) != constraint.cells.size())
+    throw std::invalid_argument("set_constraint: the coupling CSR (rows, offsets, cells, weights) is inconsistent");
+  for (Index r : constraint.rows)
+    if (r < 0 || static_cast<std::size_t>(r) >= nc || constraint.fixed.empty() || !constraint.fixed[static_cast<std::size_t>(r)])
+      throw std::invalid_argument("set_constraint: coupling row " + std::to_string(r) + " is not a fixed cell");
+  for (Index d : constraint.cells)
+    if (d < 0 || static_cast<std::size_t>(d) >= nc)
+      throw std::invalid_argument("set_constraint: coupling donor " + std::to_string(d) + " is not a cell");
   constraint_ = std::move(constraint);
 }
 
@@ -179,9 +190,23 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
       u_norm = std::sqrt(u_norm);
     }
     std::vector<FlowVector> up(u.size()), rp(u.size());
+    // Implicit overset coupling: y_r = x_r - sum_d w_rd x_d on the coupled fixed rows (their rows are
+    // the identity in both operators before this).
+    auto couple = [&](std::span<const double> x, std::span<double> y) {
+      const auto& cc = constraint_;
+      for (std::size_t k = 0; k < cc.rows.size(); ++k) {
+        double* yr = &y[static_cast<std::size_t>(cc.rows[k]) * kFlowVariables];
+        for (Index j = cc.offsets[k]; j < cc.offsets[k + 1]; ++j) {
+          const double wgt = cc.weights[static_cast<std::size_t>(j)];
+          const double* xd = &x[static_cast<std::size_t>(cc.cells[static_cast<std::size_t>(j)]) * kFlowVariables];
+          for (int q = 0; q < kFlowVariables; ++q) yr[q] -= wgt * xd[q];
+        }
+      }
+    };
     detail::BlockOperator op(n, [&](std::span<const double> x, std::span<double> y) {
       if (!matrix_free) {
         jacobian.multiply(x, y);
+        couple(x, y);
         return;
       }
       // (V/dtau + a) x + (R(U + eps x) - R(U)) / eps, eps = sqrt(machine eps) (1 + |U|) / |x|; x on
@@ -201,6 +226,7 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
         for (int k = 0; k < kFlowVariables; ++k)
           y[c * kFlowVariables + k] = is_fixed(c) ? x[c * kFlowVariables + k]
                                                   : (rp[c][k] - base_r[c][k]) / eps + diagonal[c] * x[c * kFlowVariables + k];
+      couple(x, y);
     });
     Eigen::GMRES<detail::BlockOperator, detail::BlockIluPreconditioner> gmres;
     gmres.set_restart(options_.gmres_restart);

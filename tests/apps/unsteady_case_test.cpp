@@ -271,3 +271,39 @@ TEST(UnsteadyCase, DISABLED_ShippedUnsteadyExamplesRunTwoSteps) {
     EXPECT_EQ(csv_rows(dir / "out/history.csv").size(), 2u) << file;
   }
 }
+
+// time.initial_state: a run started from another run's checkpoint continues that flow. Reference: on a
+// fixed mesh with BDF1 a step depends only on U^n (no earlier level, no time), so one step from the
+// checkpoint of a 2-step run must give exactly (bit for bit) the third step of a 3-step run.
+TEST(UnsteadyCase, InitialStateContinuesTheOtherRunsFlow) {
+  auto held_channel = [](int steps, const std::string& extra = "") {
+    return R"([mesh]
+generator = "channel"
+cells = [12, 1, 4]
+[flow]
+mach = 0.4
+alpha_deg = 5.0
+[time]
+steps = )" + std::to_string(steps) + R"(
+time_step_s = 0.002
+scheme = "bdf1"
+inner_iterations = 6
+)" + extra;
+  };
+  TempDir full("initial_full"), first("initial_first"), second("initial_second");
+  ASSERT_EQ(solve(full, held_channel(3)).code, 0);
+  ASSERT_EQ(solve(first, held_channel(2)).code, 0);
+  const std::string from = first / "out/checkpoint.h5";
+  const RunResult r = solve(second, held_channel(1, "initial_state = \"" + from + "\"\n"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = csv_rows(full / "out/history.csv"), b = csv_rows(second / "out/history.csv");
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 1u);
+  for (std::size_t col = 4; col <= 12; ++col)  // Cl ... inner drop: everything but step, time, angle, rate
+    EXPECT_EQ(a[2][col], b[0][col]) << "column " << col;
+  // a checkpoint of another mesh is refused, naming the key
+  std::string other = held_channel(1, "initial_state = \"" + from + "\"\n");
+  other.replace(other.find("cells = [12, 1, 4]"), 18, "cells = [10, 1, 4]");
+  expect_error(solve(second, other), "time.initial_state");
+  expect_error(solve(second, held_channel(1, "initial_state = \"missing.h5\"\n")), "time.initial_state");
+}

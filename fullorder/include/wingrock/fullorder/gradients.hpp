@@ -65,9 +65,18 @@ struct VenkatakrishnanLimiter {
   double k = 5.0;
   double length = 1.0;                      // reference length, m
   FlowVector scale{1.0, 1.0, 1.0, 1.0, 1.0};  // per-variable reference magnitudes
-  // out: one limiter vector per cell.
+
+  // Caches what depends on the geometry only (cell -> face lists, (K h)^3 per cell); call after k and
+  // length are set and again whenever the mesh moves. compute() without it (or with a stale cell count)
+  // throws std::logic_error.
+  void set_geometry(const Mesh& mesh);
+  // out: one limiter vector per cell. Cells are independent (OpenMP over cells).
   void compute(const Mesh& mesh, std::span<const FlowVector> w, std::span<const FlowVector> boundary_values,
                std::span<const FlowGradient> gradients, std::span<FlowVector> out) const;
+
+ private:
+  std::vector<Index> cell_face_offsets_, cell_faces_;
+  std::vector<double> eps2_unit_;  // (K h / length)^3 per cell
 };
 
 }  // namespace wingrock::fullorder

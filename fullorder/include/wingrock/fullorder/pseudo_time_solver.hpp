@@ -13,10 +13,12 @@
 //               for BDF2 (set_time_term) and S_c from the earlier time levels (set_source); a_c joins
 //               V_c / dtau_c on the Jacobian diagonal and in the matrix-free operator;
 //   constraint  cells whose state is set rather than solved for (overset receptors interpolated from
-//               their donors, hole cells frozen): their residual is left out, their rows of the linear
-//               system are the identity with a zero right-hand side (so their couplings to solved cells are
-//               lagged by one iteration), and a callback sets their states before the first evaluation and
-//               after every update.
+//               their donors, hole cells frozen): their residual is left out, a callback sets their states
+//               before the first evaluation and after every update, and their rows of the linear system
+//               are dU_r - sum_d w_rd dU_d = 0 when the constraint gives the linear map (implicit overset
+//               coupling: the Krylov operator carries the interpolation, so one linear solve couples the
+//               components; the ILU preconditioner keeps identity rows), else dU_r = 0 (explicit: the
+//               coupling lags one iteration, and inner iterations converge at a Schwarz-like rate).
 
 #include <cstdint>
 #include <functional>
@@ -36,6 +38,11 @@ class TurbulenceModel;
 struct CellConstraint {
   std::vector<std::uint8_t> fixed;  // one per cell: 1 = imposed, 0 = solved for
   std::function<void(std::span<FlowVector> u, std::span<double> turbulence)> apply;
+  // Optional: the linearisation of apply() for the mean flow, CSR over fixed cells: cell rows[k] follows
+  // sum_j weights[j] U_{cells[j]}, j in [offsets[k], offsets[k+1]). Fixed cells not listed (holes) are
+  // frozen. Empty = explicit coupling.
+  std::vector<Index> rows, offsets{0}, cells;
+  std::vector<double> weights;
 };
 
 struct PseudoTimeOptions {
