@@ -12,6 +12,7 @@
 #include "wingrock/fullorder/cgns_io.hpp"
 #include "wingrock/fullorder/composite_mesh.hpp"
 #include "wingrock/fullorder/delta_wing_mesh.hpp"
+#include "wingrock/fullorder/flap_mesh.hpp"
 #include "wingrock/solve_case.hpp"
 
 namespace wingrock::cli {
@@ -32,13 +33,14 @@ OptionBounds open_closed(double lo, double hi) {
 
 fo::Vec3 vec3(const std::vector<double>& v) { return {v.at(0), v.at(1), v.at(2)}; }
 
-const std::vector<std::string> kComponentGenerators = {"delta_wing", "background", "box", "cgns"};
+const std::vector<std::string> kComponentGenerators = {"delta_wing", "delta_flap", "background", "box", "cgns"};
 const std::vector<std::string> kLaws = {"fixed", "fourier", "polynomial", "constant_rate", "ramp", "free_roll"};
 
 // Which component keys each component generator reads.
 const std::map<std::string, std::set<std::string>>& component_generator_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
-      {"delta_wing", {"level", "wing", "wall_spacing_m", "extent_c"}},
+      {"delta_wing", {"level", "wing", "wall_spacing_m", "extent_c", "flaps"}},
+      {"delta_flap", {"level", "wing", "side"}},
       {"background", {"level", "lower_m", "upper_m", "box_lower_m", "box_upper_m", "box_spacing_m", "stretching"}},
       {"box", {"cells", "lower_m", "upper_m"}},
       {"cgns", {"file"}},
@@ -106,13 +108,25 @@ void declare_unsteady_options(OptionTable& t) {
                     "solution)"));
   // [component.<name>]
   t.declare(option_spec("component.*.generator", T::choice, {}, "",
-                    "component mesh: delta_wing (near-body grid), background, box, or a CGNS file; the first component "
+                    "component mesh: delta_wing (near-body grid), delta_flap (a trailing-edge flap of the wing preset, "
+                    "in the wing's frame), background, box, or a CGNS file; the first component "
                     "in the file is the background",
                     {}, kComponentGenerators));
   t.declare(optional_option_spec("component.*.motion", T::string, "", "motion node the component moves with (absent: fixed)"));
-  t.declare(optional_option_spec("component.*.level", T::string, "", "delta_wing, background: coarse, medium, fine (default coarse)"));
-  t.declare(optional_option_spec("component.*.wing", T::choice, "", "delta_wing: the preset (default delta80_rounded)", {},
-                          {"delta80_rounded", "delta80_sharp", "delta65"}));
+  t.declare(optional_option_spec("component.*.level", T::string, "",
+                                 "delta_wing, delta_flap, background: coarse, medium, fine (default coarse)"));
+  t.declare(optional_option_spec("component.*.wing", T::choice, "",
+                                 "delta_wing: the preset (default delta80_rounded); delta_flap: the wing whose flap it is "
+                                 "(default delta65, the preset with flaps)",
+                                 {}, {"delta80_rounded", "delta80_sharp", "delta65"}));
+  t.declare(optional_option_spec("component.*.flaps", T::choice, "",
+                                 "delta_wing with flaps: patches (flap_port, flap_starboard on the wing; default) or cut_out "
+                                 "(the flap region left open for delta_flap components moving with the wing)",
+                                 {}, {"patches", "cut_out"}));
+  t.declare(optional_option_spec("component.*.side", T::choice, "",
+                                 "delta_flap: port or starboard (required); its motion node rotates it about the hinge line "
+                                 "(axis [0, 1, 0] through the hinge in the wing's frame: trailing edge down)",
+                                 {}, {"port", "starboard"}));
   t.declare(optional_option_spec("component.*.wall_spacing_m", T::number, "m", "delta_wing: first cell height at the coarse level",
                           greater_than(0)));
   t.declare(optional_option_spec("component.*.extent_c", T::number_array, "",
@@ -210,7 +224,9 @@ void add_unsteady_section_intros(std::map<std::string, std::string>& sections) {
       "Overset component grids, one table per component, e.g. `[component.wing]`. The first component in the file is the "
       "background; the others must lie inside it. Patches become `<component>:<patch>` (boundary tables "
       "`[boundary.\"wing:farfield\"]`); the far field of the background defaults to farfield, that of the others to "
-      "overset.";
+      "overset (a delta_flap's outer patch `overset` too). Trailing-edge flaps that move relative to the wing: the wing "
+      "with `flaps = \"cut_out\"` and one `delta_flap` component per side, each with a motion node whose parent is the "
+      "wing's node (rotation about the hinge line; fullorder/flap_mesh.hpp).";
   sections["motion.<name>"] =
       "Motion nodes, one table per node, e.g. `[motion.wing]` (fullorder/motion_tree.hpp): each moves relative to its "
       "parent by theta(t) about its axis. A parameter of another law is an error.";
@@ -277,6 +293,8 @@ void finish_unsteady_case(SolveCase& c) {
           fail_key(c, "component." + name + "." + k, "not used by component generator \"" + comp.generator + "\"");
     if (comp.generator == "cgns" && !o.has("component." + name + ".file"))
       fail_key(c, "component." + name + ".generator", "generator 'cgns' needs component." + name + ".file");
+    if (comp.generator == "delta_flap" && !o.has("component." + name + ".side"))
+      fail_key(c, "component." + name + ".generator", "generator 'delta_flap' needs component." + name + ".side (port or starboard)");
     if (comp.generator == "box")
       for (const char* k : {"cells", "lower_m", "upper_m"})
         if (!o.has("component." + name + "." + k))
@@ -499,10 +517,25 @@ fo::Mesh build_component_mesh(const SolveCase& c, const ComponentCase& comp) {
   const ResolvedOptions& o = c.options;
   const std::string base = "component." + comp.name + ".";
   try {
+    if (comp.generator == "delta_flap") {
+      const std::string wing = o.has(base + "wing") ? o.string(base + "wing") : std::string("delta65");
+      fo::FlapMeshSpec spec;
+      spec.wing = wing == "delta65" ? fo::delta65_spec() : fo::delta80_spec(wing == "delta80_sharp" ? "sharp" : "rounded");
+      if (!spec.wing.flaps.enabled) fail_key(c, base + "wing", "the wing preset '" + wing + "' has no flaps (delta65 has)");
+      spec.wing.flaps.cut_out = true;
+      spec.side = fo::parse_flap_side(o.string(base + "side"));
+      spec.level = component_level(c, base);
+      if (const auto p = spec.validate(); !p.empty()) throw UsageError(o.where(base + "generator") + ": [component." + comp.name + "]: " + p);
+      return fo::flap_mesh_in_wing_frame(spec);
+    }
     if (comp.generator == "delta_wing") {
       const std::string wing = o.has(base + "wing") ? o.string(base + "wing") : std::string("delta80_rounded");
       fo::DeltaWingSpec spec = wing == "delta65" ? fo::delta65_spec() : fo::delta80_spec(wing == "delta80_sharp" ? "sharp" : "rounded");
       spec.level = component_level(c, base);
+      if (o.has(base + "flaps") && o.string(base + "flaps") == "cut_out") {
+        if (!spec.flaps.enabled) fail_key(c, base + "flaps", "the wing preset '" + wing + "' has no flaps (delta65 has)");
+        spec.flaps.cut_out = true;
+      }
       if (o.has(base + "wall_spacing_m")) spec.wall_spacing = o.number(base + "wall_spacing_m");
       std::vector<double> e = {1.0, 4.0, 1.0, 1.0};
       if (o.has(base + "extent_c")) {
@@ -586,6 +619,7 @@ std::string default_component_kind(const SolveCase& c, const std::string& patch)
   const bool viscous = c.spatial.model == fo::FlowModel::navier_stokes;
   if (it->generator == "background" || it->generator == "box") return outer;
   if (it->generator == "delta_wing") return local == "farfield" ? outer : (viscous ? "no_slip_wall" : "slip_wall");
+  if (it->generator == "delta_flap") return local == "overset" ? outer : (viscous ? "no_slip_wall" : "slip_wall");
   return "";
 }
 

@@ -239,6 +239,62 @@ TEST(UnsteadyCase, OversetBoxesKeepAUniformStreamAndWriteTheRoles) {
   EXPECT_TRUE(roles);
 }
 
+// A delta65 flap component (generator delta_flap) inside a box: built in the wing's frame (its wall spans
+// the flap's place on the wing exactly: x in [hinge, c], y in [-outer s, -inner s] for port), its patches
+// "flap" (a wall by default) and "overset" (the outer boundary by default); a missing side and a wing
+// preset without flaps are refused naming the key.
+TEST(UnsteadyCase, FlapComponentIsBuiltInTheWingFrame) {
+  const std::string text = R"([component.background]
+generator = "box"
+cells = [6, 4, 4]
+lower_m = [0.3, -0.3, -0.1]
+upper_m = [0.6, 0.0, 0.1]
+
+[component.flap]
+generator = "delta_flap"
+side = "port"
+motion = "flap"
+
+[motion.flap]
+law = "fixed"
+axis = [0.0, 1.0, 0.0]
+origin_m = [0.42416, 0.0, 0.0]
+theta0_deg = 5.0
+
+[flow]
+mach = 0.5
+
+[time]
+steps = 1
+time_step_s = 0.001
+)";
+  TempDir dir("unsteady_flap");
+  SolveCase c = load_solve_case(dir.write("case.toml", text));
+  const auto components = build_unsteady_components(c);
+  ASSERT_EQ(components.size(), 2u);
+  const auto& mesh = components[1].mesh;
+  const auto& wall = mesh.patches()[mesh.patch_index("flap")];
+  double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+  for (wingrock::fullorder::Index f = wall.first_face; f < wall.first_face + wall.num_faces; ++f)
+    for (auto n : mesh.face_nodes(f)) {
+      const auto& x = mesh.nodes()[static_cast<std::size_t>(n)];
+      xmin = std::min(xmin, x[0]), xmax = std::max(xmax, x[0]), ymin = std::min(ymin, x[1]), ymax = std::max(ymax, x[1]);
+    }
+  // delta65: c = 0.482 m, chord fraction 0.12, flap from 0.35 to 0.95 of the semi-span 0.191 m (exact).
+  EXPECT_NEAR(xmin, 0.88 * 0.482, 1e-12);
+  EXPECT_NEAR(xmax, 0.482, 1e-12);
+  EXPECT_NEAR(ymin, -0.95 * 0.191, 1e-12);
+  EXPECT_NEAR(ymax, -0.35 * 0.191, 1e-12);
+  EXPECT_EQ(default_component_kind(c, "flap:flap"), "slip_wall");
+  EXPECT_EQ(default_component_kind(c, "flap:overset"), "overset");
+
+  TempDir bad("unsteady_flap_bad");
+  expect_error(solve(bad, replaced(text, "side = \"port\"\n", "")),
+               "case.toml:8: key 'component.flap.generator': generator 'delta_flap' needs component.flap.side");
+  expect_error(solve(bad, replaced(text, "side = \"port\"", "side = \"port\"\nwing = \"delta80_sharp\"")),
+               "key 'component.flap.wing': the wing preset 'delta80_sharp' has no flaps");
+}
+
 TEST(UnsteadyCase, ShippedUnsteadyExamplesLoad) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(WINGROCK_SOURCE_DIR) / "examples" / "fullorder")) {
