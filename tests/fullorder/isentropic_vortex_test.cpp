@@ -115,7 +115,7 @@ Level run(const Study& s, double dt) {
 // thickness; the vortex starts at the origin, so its core straddles the inner box's fringe (x, y = 0.5) the
 // whole run. Fixed grids: the overset roles are assembled once, receptors are the inner solver's constraint.
 // Level::u holds the field cells only (same roles for every dt).
-Level run_overset(const Study& s, double dt) {
+Level run_overset(const Study& s, double dt, bool implicit_coupling = true) {
   const double l = s.half_width, hz = 2.0 * l / s.cells;
   auto box = [&](double lo, double hi) {
     BlockMeshSpec spec;
@@ -151,7 +151,14 @@ Level run_overset(const Study& s, double dt) {
   options.inner_residual_floor = 1e-13;
   const std::vector<Vec3> x0(mesh.nodes().begin(), mesh.nodes().end());
   DualTimeSolver solver(mesh, residual, [&x0](double) { return x0; }, options);
-  solver.set_constraint(assembly.constraint());
+  CellConstraint constraint = assembly.constraint();
+  if (!implicit_coupling) {  // receptor rows dU_r = 0: the interpolation lags one inner iteration
+    constraint.rows.clear();
+    constraint.offsets = {0};
+    constraint.cells.clear();
+    constraint.weights.clear();
+  }
+  solver.set_constraint(std::move(constraint));
   solver.set_after_motion([&](TimeLevels& levels) {
     std::vector<FlowVector> outside;
     for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f)
@@ -231,6 +238,22 @@ TEST(IsentropicVortex, DISABLED_Bdf2IsSecondOrderAcrossAnOversetInterface) {
     EXPECT_GT(p, 1.8);
     EXPECT_LT(p, 2.2);
   }
+}
+
+// Implicit overset coupling (the interpolation inside the Krylov operator) changes the linear operator
+// only, not the discrete equations: reference = the explicitly coupled run (receptors lag one inner
+// iteration) converged to the same 6-order inner drop; the two must agree to that tolerance (|rho|
+// differences <= 1e-6 RMS, the inner drop times the O(1) vortex amplitude), and implicit coupling must not
+// need more inner iterations (it needs fewer: one linear solve couples both grids).
+TEST(IsentropicVortex, ImplicitOversetCouplingGivesTheSameStepsInFewerInnerIterations) {
+  Study s;
+  s.end_time = 0.25;
+  const Level implicit = run_overset(s, 0.0625, true), explicit_ = run_overset(s, 0.0625, false);
+  std::cout << "[ vortex ] overset coupling: implicit " << implicit.inner_iterations << " inner iterations ("
+            << implicit.seconds << " s), explicit " << explicit_.inner_iterations << " (" << explicit_.seconds
+            << " s), |rho difference| " << difference(implicit.u, explicit_.u) << "\n";
+  EXPECT_LE(difference(implicit.u, explicit_.u), 1e-6);
+  EXPECT_LT(implicit.inner_iterations, explicit_.inner_iterations);
 }
 
 // The fuller study (~6 minutes on a loaded machine): 40 x 40 cells, t = 1 (the vortex moves by one core
