@@ -158,7 +158,8 @@ INSTANTIATE_TEST_SUITE_P(DistortedHexahedra, FlowMms,
 
 // Tetrahedra (Kuhn split of the same hexahedra, vertex stencil), levels 8, 16, 32 (6144 cells) to stay
 // inside the ctest budget; measured 1.944 / 1.925 on the coarser pair, 1.903 / 1.902 on the finer
-// (docs/verification/steady.md). The Navier-Stokes case on tetrahedra is open (same file).
+// (docs/verification/steady.md). The Navier-Stokes case on tetrahedra is below 1.9 and not a ctest case:
+// docs/verification/tet-ns-order.md (study, cause, what is left).
 INSTANTIATE_TEST_SUITE_P(DistortedTetrahedra, FlowMms, ::testing::Values(Case{BlockCellShape::tetra, "roe", 0.0, 8}),
                          [](const auto& info) { return std::string(info.param.mu > 0.0 ? "navier_stokes" : "euler"); });
 
