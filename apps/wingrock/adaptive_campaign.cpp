@@ -1,6 +1,7 @@
 #include "wingrock/adaptive_campaign.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -53,9 +54,9 @@ std::string fnv_hex(const std::string& s) {
 
 // A number as TOML / JSON text that reads back to the same double.
 std::string exact(double v) {
-  std::ostringstream s;
-  s << std::setprecision(17) << v;
-  std::string t = s.str();
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;  // shortest round-trip form
+  std::string t(buffer, end);
   if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
   return t;
 }
