@@ -120,10 +120,13 @@ TEST(FlapMesh, RotatesAboutTheHingeLineExactly) {
     FlapMeshSpec spec;
     spec.wing = wing;
     spec.side = side;
-    const Mesh ref = flap_mesh_in_wing_frame(spec);
+    std::vector<ComponentMesh> parts;
+    parts.push_back({"flap", flap_mesh_in_wing_frame(spec)});
+    CompositeMesh composite(std::move(parts));
+    const Mesh& ref = composite.reference_mesh();
     // The undeflected flap fills its place on the wing: wall nodes within x in [x_h, c], |y| in
     // [inner s, outer s] on its side.
-    const auto& p = ref.patches()[ref.patch_index("flap")];
+    const auto& p = ref.patches()[ref.patch_index("flap:flap")];
     double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
     for (Index f = p.first_face; f < p.first_face + p.num_faces; ++f)
       for (Index n : ref.face_nodes(f)) {
@@ -142,9 +145,6 @@ TEST(FlapMesh, RotatesAboutTheHingeLineExactly) {
       MotionNodeSpec fl{"flap", "wing", "motion.flap", {}, {xh, 0, 0}, {0, 1, 0}, {}};
       fl.law.theta0 = eta;  // fixed law; about +y: trailing edge down for eta > 0
       const MotionTree tree({w, fl});
-      std::vector<ComponentMesh> parts;
-      parts.push_back({"flap", flap_mesh_in_wing_frame(spec)});
-      CompositeMesh composite(std::move(parts));
       composite.place_components(std::vector<RigidTransform>{tree.transform(1, 0.0)});
       const auto moved = composite.mesh().nodes();
       double err = 0.0, te_drop = 0.0;
@@ -367,6 +367,31 @@ Index check_position(FlapCase& fc, double phi_deg, double eta_deg) {
       }
     }
   }
+  if (const char* dir = std::getenv("FLAP_TEST_DUMP"); dir && std::abs(phi_deg) < 1e-9) {
+    // Roles on the cut y = 0.65 s through the starboard flap (wing frame): the x-z faces of the wing's and
+    // the flap's lattice cells that the plane crosses (for scripts/plot_flap_overset_roles.py).
+    const std::string path = std::string(dir) + "/flap_roles_eta" + std::to_string(std::lround(eta_deg)) + ".csv";
+    std::FILE* out = std::fopen(path.c_str(), "w");
+    EXPECT_NE(out, nullptr) << path;
+    if (!out) return 0;
+    std::fprintf(out, "component,role,x0,z0,x1,z1,x2,z2,x3,z3\n");
+    const double y0 = 0.65 * fc.wing.semi_span();
+    const auto& comps = fc.composite->components();
+    for (std::size_t k : {std::size_t{1}, std::size_t{3}})
+      for (Index c = comps[k].first_cell; c < comps[k].first_cell + comps[k].num_cells; ++c) {
+        const auto n = mesh.cell_nodes(c);
+        double lo = 1e9, hi = -1e9;
+        for (Index v : n) lo = std::min(lo, mesh.nodes()[static_cast<std::size_t>(v)][1]), hi = std::max(hi, mesh.nodes()[static_cast<std::size_t>(v)][1]);
+        const Vec3& xc = mesh.cell_centroids()[static_cast<std::size_t>(c)];
+        if (!(lo <= y0 && y0 < hi) || xc[0] < 0.38 || xc[0] > 0.54 || std::abs(xc[2]) > 0.03) continue;
+        std::fprintf(out, "%s,%s", comps[k].name.c_str(), to_string(roles[static_cast<std::size_t>(c)]));
+        for (int v : {0, 1, 5, 4})
+          std::fprintf(out, ",%.7e,%.7e", mesh.nodes()[static_cast<std::size_t>(n[static_cast<std::size_t>(v)])][0],
+                       mesh.nodes()[static_cast<std::size_t>(n[static_cast<std::size_t>(v)])][2]);
+        std::fprintf(out, "\n");
+      }
+    std::fclose(out);
+  }
   const FringeCheck f = check_fringe(mesh, roles, fc.bcs, 2);
   EXPECT_EQ(f.holes_too_close, 0) << phi_deg << " " << eta_deg;
   EXPECT_EQ(f.receptors_far, 0) << phi_deg << " " << eta_deg;
@@ -402,9 +427,9 @@ TEST(FlapMesh, OversetAssemblyOfWingAndFlapsHasNoOrphans) {
   FlapCase fc;
   std::printf("meshes + trees: %.2f s, %d cells (wing %d, each flap %d)\n", fc.setup_seconds, fc.composite->mesh().num_cells(),
               fc.composite->components()[1].num_cells, fc.composite->components()[2].num_cells);
-  Index inside = 0;
-  for (double eta : {-5.0, 0.0, 5.0}) inside += check_position(fc, 0.0, eta);
-  // One cycle: 12 positions of a rolling wing (+-30 deg) with the flaps deflecting (+-5 deg) out of phase.
+  // eta = 0 on the level wing, then one cycle: 12 positions of a rolling wing (+-30 deg) with the flaps
+  // deflecting (+-5 deg) out of phase; k = 0 and 6 are eta = +5 and -5 deg on the level wing.
+  Index inside = check_position(fc, 0.0, 0.0);
   for (int k = 0; k < 12; ++k) {
     const double a = 2.0 * std::numbers::pi * k / 12.0;
     inside += check_position(fc, 30.0 * std::sin(a), 5.0 * std::cos(a));
