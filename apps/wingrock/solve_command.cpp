@@ -20,6 +20,7 @@
 #include "wingrock/fullorder/turbulence_model.hpp"
 #include "wingrock/model_setup.hpp"
 #include "wingrock/output_files.hpp"
+#include "wingrock/overset_cycle.hpp"
 #include "wingrock/provenance.hpp"
 #include "wingrock/solve_case.hpp"
 #include "wingrock/unsteady_run.hpp"
@@ -39,6 +40,9 @@ CLI::App* add_solve_command(CLI::App& app, SolveSettings& s) {
   cmd->add_option("--json", s.json, "also write the summary (summary.json of the output folder) to this file");
   cmd->add_flag("--resume", s.resume, "continue from checkpoint.h5 in the output folder (same case and mesh)");
   cmd->add_flag("--list-options", s.list_options, "print the case-file reference (docs/case-file.md) and exit");
+  cmd->add_option("--assembly-only", s.assembly_only,
+                  "overset case: assemble the overset grids at N positions over one cycle of the motion without solving "
+                  "the flow; prints receptors / holes / orphans per position (exit 1 when any position has orphans)");
   return cmd;
 }
 
@@ -167,6 +171,17 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
   if (s.case_file.empty()) throw UsageError("solve: the case file CASE is required (or --list-options)");
   const auto t0 = std::chrono::steady_clock::now();
   SolveCase c = load_solve_case(s.case_file);
+  if (s.assembly_only > 0) {
+    AssemblyCycleOptions options;
+    options.positions = s.assembly_only;
+    const AssemblyCycle cycle = assembly_cycle(c, options);
+    context.out << format_assembly_cycle(cycle);
+    if (!s.json.empty()) {
+      check_output_file(s.json, "--json");
+      std::ofstream(s.json) << assembly_cycle_json(cycle).dump(2) << "\n";
+    }
+    return cycle.max_orphans() == 0 ? kExitSuccess : kExitFailure;
+  }
   if (!s.out.empty()) {
     c.output_directory = s.out;
     c.options.set("output.directory", s.out, false);

@@ -25,6 +25,7 @@ struct SolveSettings {
   std::string json;  // optional copy of summary.json
   bool resume = false;
   bool list_options = false;  // print docs/case-file.md and exit
+  int assembly_only = 0;      // > 0: overset assembly at this many positions over a motion cycle, no flow (overset_cycle.hpp)
 };
 
 CLI::App* add_solve_command(CLI::App& app, SolveSettings& settings);

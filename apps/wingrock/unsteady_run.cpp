@@ -340,9 +340,10 @@ int run_unsteady_solve(const SolveSettings& s, const CommandContext& context, So
 
   // Summary.
   fo::Index orphans_max = 0, receptors = 0, holes = 0;
-  double assembly = 0.0, step_time = 0.0;
+  double assembly = 0.0, step_time = 0.0, conservation_max = 0.0;
   for (const auto& r : history) {
     orphans_max = std::max(orphans_max, r.orphan_cells);
+    conservation_max = std::max(conservation_max, std::abs(r.conservation_error));
     assembly += r.assembly_seconds;
     step_time += r.step_seconds;
   }
@@ -368,7 +369,8 @@ int run_unsteady_solve(const SolveSettings& s, const CommandContext& context, So
   summary["overset"] = {{"orphans", orphans_max},
                         {"receptor_cells", receptors},
                         {"hole_cells", holes},
-                        {"assembly_fraction_of_step", step_time > 0 ? assembly / step_time : 0.0}};
+                        {"assembly_fraction_of_step", step_time > 0 ? assembly / step_time : 0.0},
+                        {"max_abs_conservation_error", conservation_max}};
   summary["campaign_record"] = {{"file", campaign_path.string()}, {"name", c.unsteady.record_name}, {"kind", c.unsteady.record_kind}};
   summary["wall_s"] = seconds_since(t0);
   summary["wall_s_per_step"] = history.empty() ? 0.0 : step_time / static_cast<double>(history.size());
