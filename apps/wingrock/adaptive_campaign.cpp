@@ -296,8 +296,11 @@ std::vector<AdaptiveChosenSet> decide(const Evaluation& e, int round, const Adap
     const double gap = std::max(2.0 * a.k_sigma * sg, a.min_node_spacing_deg);
     if (nearest <= gap) continue;
     // a multiple of the resolution, written as its shortest decimal (26, not 26.000000000000004)
+    // At least min_node_spacing_deg from alpha_H: nodes much closer together than sigma make the slope of
+    // the growth rate between them (hence alpha_H) too noisy for the linearised sigma to hold.
+    const double offset = std::max(a.k_sigma * sg, a.min_node_spacing_deg);
     const double alpha =
-        std::stod(short_text(std::round((h + side * a.k_sigma * sg) / a.alpha_resolution_deg) * a.alpha_resolution_deg));
+        std::stod(short_text(std::round((h + side * offset) / a.alpha_resolution_deg) * a.alpha_resolution_deg));
     bool exists = false;
     for (const Node& n : e.nodes) exists = exists || std::abs(n.alpha_deg - alpha) < 1e-6;
     for (const AdaptiveChosenSet& c : sets) exists = exists || std::abs(c.theta_deg - alpha) < 1e-6;
@@ -305,9 +308,10 @@ std::vector<AdaptiveChosenSet> decide(const Evaluation& e, int round, const Adap
     char why[512];
     std::snprintf(why, sizeof why,
                   "rule (a): the nearest alpha node %s alpha_H = %.4f deg is %s deg away (> max(2 k sigma, %.3g) = %.4f "
-                  "deg, sigma = %.4f deg): a new node at alpha_H %s %.3g sigma = %s deg",
+                  "deg, sigma = %.4f deg): a new node at alpha_H %s max(%.3g sigma, %.3g deg) = %s deg",
                   side < 0 ? "below" : "above", h, std::isfinite(nearest) ? short_text(nearest).c_str() : "infinitely",
-                  a.min_node_spacing_deg, gap, sg, side < 0 ? "-" : "+", a.k_sigma, short_text(alpha).c_str());
+                  a.min_node_spacing_deg, gap, sg, side < 0 ? "-" : "+", a.k_sigma, a.min_node_spacing_deg,
+                  short_text(alpha).c_str());
     AdaptiveChosenSet s{r + "static_a" + name_tag(alpha), "static", alpha, t.phi_deg, static_cast<int>(t.phi_deg.size()),
                         std::string(why) + "; its static sweep (the first static set's roll angles)"};
     sets.push_back(s);
