@@ -24,6 +24,7 @@
 // placements are the tree's transforms with every node held at that angle (the same composition
 // parent * Rot(axis, theta) * pose that the time-accurate run uses).
 
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,7 @@ struct SolveCase;
 
 struct AssemblyCycleOptions {
   int positions = 24;                     // N, >= 2
-  double free_roll_amplitude = 0.785398;  // rad (45 deg), free_roll nodes without stops; > 0
+  double free_roll_amplitude = std::numbers::pi / 4;  // rad (45 deg), free_roll nodes without stops; > 0
   std::string validate() const;           // empty when valid; names the option and the constraint
 };
 
