@@ -440,7 +440,8 @@ TEST(OversetAssembly, Delta80HoleCuttingAtRollAngles) {
 // Run: OVERSET_STUDY_GRID=single|overset [OVERSET_STUDY_ITERATIONS=100] [OVERSET_STUDY_OUT=dir]
 //      build/tests/fullorder_overset_assembly_test --gtest_also_run_disabled_tests --gtest_filter=*EulerOverset*
 // Prints CL, CD, Cm (about x = 0.6 c) every 10 iterations and writes dir/<grid>.txt; the two runs are compared
-// in docs/verification/overset.md (acceptance: forces within 0.5 %).
+// in docs/verification/overset.md (acceptance: forces within 0.5 %). The converged comparison that shows the
+// acceptance is the bump channel of overset_single_grid_test.cpp (docs/verification/overset-acceptance.md).
 TEST(OversetAssembly, DISABLED_Delta80EulerOversetVsSingleGrid) {
   const char* grid_env = std::getenv("OVERSET_STUDY_GRID");
   const std::string grid = grid_env ? grid_env : "overset";
