@@ -29,7 +29,7 @@ struct SolveCase;
 
 struct ComponentCase {
   std::string name;
-  std::string generator;  // delta_wing, background, box, cgns
+  std::string generator;  // delta_wing, delta_flap, background, box, cgns
   std::string motion;     // motion node, "" = fixed
 };
 
