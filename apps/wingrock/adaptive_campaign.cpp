@@ -302,8 +302,10 @@ std::vector<AdaptiveChosenSet> decide(const Evaluation& e, int round, const Adap
     const double alpha =
         std::stod(short_text(std::round((h + side * offset) / a.alpha_resolution_deg) * a.alpha_resolution_deg));
     bool exists = false;
-    for (const Node& n : e.nodes) exists = exists || std::abs(n.alpha_deg - alpha) < 1e-6;
-    for (const AdaptiveChosenSet& c : sets) exists = exists || std::abs(c.theta_deg - alpha) < 1e-6;
+    // no node within half the spacing floor of another (it would add cases, not information)
+    const double too_close = std::max(1e-6, 0.5 * a.min_node_spacing_deg);
+    for (const Node& n : e.nodes) exists = exists || std::abs(n.alpha_deg - alpha) < too_close;
+    for (const AdaptiveChosenSet& c : sets) exists = exists || std::abs(c.theta_deg - alpha) < too_close;
     if (exists) continue;
     char why[512];
     std::snprintf(why, sizeof why,

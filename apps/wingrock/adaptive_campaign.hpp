@@ -22,7 +22,8 @@
 //   (a) alpha nodes where the static table is sparse: on each side s = -1, +1 of alpha_H, when the
 //       nearest node on that side is farther than max(2 k sigma, min_node_spacing_deg), a new node at
 //       alpha_H + s max(k sigma, min_node_spacing_deg) (rounded to alpha_resolution_deg; nodes much closer
-//       than sigma would make the linearised sigma meaningless) gets a static set (template phi list) and a
+//       than sigma would make the linearised sigma meaningless; none within min_node_spacing_deg / 2 of
+//       an existing node) gets a static set (template phi list) and a
 //       forced set (template amplitudes x frequencies), so the lag fit has a complete group there;
 //   (b) frequency where the lag model is least certain: the nodes_per_round existing nodes with the
 //       largest share of sigma^2 (shares >= 1 %) each get a forced set (template amplitudes) at the
