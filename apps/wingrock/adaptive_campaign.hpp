@@ -14,7 +14,7 @@
 //   3. stop when sigma <= target_sigma_deg ("target_reached"), when n = max_rounds ("round_limit"), when
 //      there is no Hopf point in [from_deg, to_deg] ("no_hopf");
 //   4. else decide round n+1 by the rules below; if the campaign would then exceed max_cases cases, stop
-//      ("case_budget", nothing written); else write DIR/adaptive/round-<n+1>.json (the decision with the
+//      ("case_budget", nothing written), or when the rules choose nothing ("nothing_to_add"); else write DIR/adaptive/round-<n+1>.json (the decision with the
 //      reason of every set) and then DIR/adaptive/round-<n+1>.toml (the sets, campaign-file syntax), both
 //      atomically, and loop.
 // Rules (templates: the first static set's phi list and base case, the first forced set's node, base
@@ -102,7 +102,7 @@ struct AdaptiveRound {
 
 struct AdaptiveSummary {
   std::vector<AdaptiveRound> rounds;
-  std::string stop_reason;        // target_reached | round_limit | case_budget | no_hopf
+  std::string stop_reason;        // target_reached | round_limit | case_budget | no_hopf | nothing_to_add
   double hopf_deg = 0.0, sigma_deg = 0.0;
   int cases = 0;
   std::filesystem::path store, log;

@@ -229,7 +229,7 @@ TEST(AdaptiveCampaign, ConvergesToTheGeneratingHopfAlphaWithShrinkingSigma) {
     EXPECT_TRUE(fs::exists(dir.path() / "a/out/adaptive" / ("eval-" + std::to_string(k)) / "model.toml"));
   }
   // sigma is not monotone round by round (when alpha_H moves onto a node, all of sigma^2 rests on that
-  // node's fit); stated and asserted: it ends below the target and below 0.8 of round 0's (0.70 measured).
+  // node's fit); stated and asserted: it ends below the target and below 0.8 of round 0's (0.65 measured).
   EXPECT_LT(rounds.back()["hopf_sigma_deg"].get<double>(), 0.8 * rounds[0]["hopf_sigma_deg"].get<double>());
   const double h = rounds.back()["hopf_alpha_deg"], s = rounds.back()["hopf_sigma_deg"];
   EXPECT_LE(s, 0.025);
