@@ -13,10 +13,10 @@
 //      alpha_H +- sigma; per alpha group k its share of sigma^2, g_k^T Sigma_k g_k / sigma^2;
 //   3. stop when sigma <= target_sigma_deg ("target_reached"), when n = max_rounds ("round_limit"), when
 //      there is no Hopf point in [from_deg, to_deg] ("no_hopf");
-//   4. else decide round n+1 by the rules below; if the campaign would then exceed max_cases cases, stop
-//      ("case_budget", nothing written), or when the rules choose nothing ("nothing_to_add"); else write DIR/adaptive/round-<n+1>.json (the decision with the
-//      reason of every set) and then DIR/adaptive/round-<n+1>.toml (the sets, campaign-file syntax), both
-//      atomically, and loop.
+//   4. else decide round n+1 by the rules below; stop when they choose nothing ("nothing_to_add") or
+//      when the campaign would then exceed max_cases cases ("case_budget"), writing nothing; else write
+//      DIR/adaptive/round-<n+1>.json (the decision with the reason of every set) and then
+//      DIR/adaptive/round-<n+1>.toml (the sets, campaign-file syntax), both atomically, and loop.
 // Rules (templates: the first static set's phi list and base case, the first forced set's node, base
 // case, phi0, amplitude and frequency lists, cycles and steps per cycle):
 //   (a) alpha nodes where the static table is sparse: on each side s = -1, +1 of alpha_H, when the
