@@ -97,6 +97,9 @@ TEST_P(MovingFreeStream, UniformFlowStaysUniformFor100Steps) {
   options.time_step = 0.01;
   options.inner_residual_floor = 2e-14;  // round-off here is ~1.5e-15 (scaled, m^2); a looser floor lets
                                          // unconverged inner errors accumulate (1e-10 gave a drift of 2.5e-10)
+  // Study knobs: WINGROCK_TEST_FLOOR=0 WINGROCK_TEST_INNER=3 forces 3 inner iterations on round-off residuals.
+  if (const char* floor = std::getenv("WINGROCK_TEST_FLOOR")) options.inner_residual_floor = std::atof(floor);
+  if (const char* inner = std::getenv("WINGROCK_TEST_INNER")) options.inner.max_iterations = std::atoi(inner);
   options.inner.gmres_max_iterations = 5;  // the linear systems have round-off right-hand sides
   DualTimeSolver solver(mesh, residual, GetParam().deforming ? deforming_motion(x0) : rigid_motion(x0), options);
   const FlowVector u_inf = conservative_from_primitive(w_inf, gas.gamma);
