@@ -267,8 +267,10 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
     checkpoint.solver_state = state;
     checkpoint.resolved_case = resolved;
     checkpoint.mesh_fingerprint = fingerprint;
-    fo::write_checkpoint(checkpoint_path, checkpoint);
+    // History first: a kill between the two writes leaves the history ahead of the checkpoint (a resume
+    // keeps its rows up to the checkpoint's iteration and recomputes the rest), never behind it.
     write_text_atomically(dir / "history.csv", history_csv(history, resolved));
+    fo::write_checkpoint(checkpoint_path, checkpoint);
   };
 
   // Progress: every progress_interval iterations (and rejected updates), with the rate and an estimate of

@@ -264,8 +264,9 @@ int run_unsteady_solve(const SolveSettings& s, const CommandContext& context, So
   write_text_atomically(dir / "case.toml", "# wingrock solve: the resolved case (every option, defaults included)\n" + resolved);
   auto save = [&] {
     fo::UnsteadyCheckpoint checkpoint{sim->state(), resolved, fingerprint};
-    fo::write_unsteady_checkpoint(checkpoint_path, checkpoint);
+    // History first (a kill in between leaves it ahead of the checkpoint; a resume truncates it).
     write_text_atomically(history_path, history_csv(history, resolved));
+    fo::write_unsteady_checkpoint(checkpoint_path, checkpoint);
     // A record needs a few rows (campaign.hpp validates it): written once it is complete enough.
     if (!history.empty())
       if (const ds::Record record = campaign_record(c, *sim, history, resolved); record.validate().empty())
