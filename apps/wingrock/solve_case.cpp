@@ -44,7 +44,7 @@ const std::map<std::string, std::set<std::string>>& generator_keys() {
       {"box", {"mesh.cells", "mesh.size_m", "mesh.origin_m", "mesh.cell_shape", "mesh.distortion", "mesh.seed"}},
       {"channel", {"mesh.cells", "mesh.size_m", "mesh.origin_m", "mesh.cell_shape", "mesh.bump_height_m", "mesh.distortion", "mesh.seed"}},
       {"tmr_flat_plate", {"mesh.level", "mesh.span_m"}},
-      {"delta_wing", {"mesh.level", "mesh.wing", "mesh.wall_spacing_m"}},
+      {"delta_wing", {"mesh.level", "mesh.wing", "mesh.wall_spacing_m", "mesh.cells_scale"}},
       {"background", {"mesh.level", "mesh.lower_m", "mesh.upper_m", "mesh.box_lower_m", "mesh.box_upper_m",
                       "mesh.box_spacing_m", "mesh.stretching", "mesh.per_side_patches"}},
       {"cgns", {"mesh.file"}},
@@ -91,6 +91,10 @@ OptionTable make_table() {
   t.declare(optional_option_spec("mesh.wall_spacing_m", T::number, "m",
                          "delta_wing: first cell height at the coarse level (halved per level); default: the preset's",
                          greater_than(0)));
+  t.declare(option_spec("mesh.cells_scale", T::number, 1.0, "",
+                "delta_wing: multiplies every lattice cell count of the level (campaign grids below coarse; 0.75 "
+                "gives ~0.4x the cells; wall spacing and clustering kept)",
+                in_range(0.4, 1.0)));
   const fo::BackgroundMeshSpec bg;
   t.declare(option_spec("mesh.lower_m", T::vector3, vec(bg.lower), "m", "background: lower corner of the far-field box"));
   t.declare(option_spec("mesh.upper_m", T::vector3, vec(bg.upper), "m", "background: upper corner of the far-field box"));
@@ -255,6 +259,7 @@ fo::DeltaWingSpec delta_spec_of(const SolveCase& c) {
   fo::DeltaWingSpec spec = wing == "delta65" ? fo::delta65_spec() : fo::delta80_spec(wing == "delta80_sharp" ? "sharp" : "rounded");
   spec.level = level_of(c);
   if (c.options.has("mesh.wall_spacing_m")) spec.wall_spacing = c.options.number("mesh.wall_spacing_m");
+  spec.cells_scale = c.options.number("mesh.cells_scale");
   return spec;
 }
 

@@ -73,6 +73,7 @@ std::string DeltaWingSpec::validate() const {
     }
   }
   if (!(wall_spacing > 0.0 && wall_spacing < 0.01 * root_chord)) return "wall_spacing must be in (0, 0.01 root_chord)";
+  if (!(cells_scale >= 0.4 && cells_scale <= 1.0)) return "cells_scale must be in [0.4, 1]";
   if (!(extent.upstream >= 0.2 && extent.downstream >= 0.2 && extent.lateral >= 0.2 && extent.vertical >= 0.2))
     return "extent.upstream, downstream, lateral and vertical must be >= 0.2 root chords";
   if (!(extent.lateral * root_chord > 1.2 * semi_span())) return "extent.lateral must reach beyond 1.2 semi-spans";
@@ -159,6 +160,8 @@ double delta_wing_half_thickness(const DeltaWingSpec& s, double x, double y) {
 Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   if (const std::string problem = s.validate(); !problem.empty()) throw MeshError("delta wing mesh: " + problem);
   const int f = level_factor(s.level);
+  // Lattice counts of the level thinned by cells_scale.
+  const auto count = [&](int coarse) { return std::max(2, static_cast<int>(std::lround(coarse * f * s.cells_scale))); };
   const double c = s.root_chord, b2 = s.semi_span();
 
   // --- x: far field upstream, wing (break points at the kink and the hinge), far field downstream.
@@ -174,12 +177,12 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
     if (s.tip_chord > 0.0) d = std::min(d, std::abs(x - s.kink_x()) / c);
     return std::min(1.0, 0.12 + 2.5 * d);
   };
-  std::vector<double> x_wing = detail::distribute(wing_breaks, 32 * f, chord_size);
+  std::vector<double> x_wing = detail::distribute(wing_breaks, count(32), chord_size);
   const bool cut = s.flaps.enabled && s.flaps.cut_out;
   if (cut) insert_gap(x_wing, hinge - s.flaps.hinge_gap, hinge, s.flaps.hinge_gap_cells * f);
   const double dx_apex = x_wing[1] - x_wing[0], dx_te = x_wing.back() - x_wing[x_wing.size() - 2];
-  const std::vector<double> x_up = detail::geometric_cells(s.extent.upstream * c, 12 * f, dx_apex);
-  const std::vector<double> x_down = detail::geometric_cells(s.extent.downstream * c, 14 * f, dx_te);
+  const std::vector<double> x_up = detail::geometric_cells(s.extent.upstream * c, count(12), dx_apex);
+  const std::vector<double> x_down = detail::geometric_cells(s.extent.downstream * c, count(14), dx_te);
   std::vector<double> xs;
   for (auto it = x_up.rbegin(); it != x_up.rend(); ++it) xs.push_back(-*it);
   xs.pop_back();  // the apex comes with the wing
@@ -198,13 +201,13 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   }
   std::sort(eta_breaks.begin(), eta_breaks.end());
   const auto span_size = [](double eta) { return std::min(1.0, 0.15 + 1.4 * (1.0 - eta)); };
-  std::vector<double> eta = detail::distribute(eta_breaks, 14 * f, span_size);
+  std::vector<double> eta = detail::distribute(eta_breaks, count(14), span_size);
   const double eta_notch_in = s.flaps.inner - s.flaps.side_gap / b2, eta_notch_out = s.flaps.outer + s.flaps.side_gap / b2;
   if (cut) {
     insert_gap(eta, eta_notch_in, s.flaps.inner, s.flaps.side_gap_cells * f);
     insert_gap(eta, s.flaps.outer, eta_notch_out, s.flaps.side_gap_cells * f);
   }
-  const int ns = static_cast<int>(eta.size()) - 1, no = 10 * f;
+  const int ns = static_cast<int>(eta.size()) - 1, no = count(10);
   const double deta_edge = eta[static_cast<std::size_t>(ns)] - eta[static_cast<std::size_t>(ns - 1)];
   const int nj = 2 * (ns + no);
   const int j_root = ns + no;  // lattice index of eta = 0
@@ -214,9 +217,9 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   // wall_spacing, then geometric to the far field.
   const double ds = s.wall_spacing / f;
   const double near = std::min(0.6 * b2, 0.5 * s.extent.vertical * c);
-  const std::vector<double> z_near = detail::geometric_cells(near, 12 * f, ds);
+  const std::vector<double> z_near = detail::geometric_cells(near, count(12), ds);
   const double dz_last = z_near.back() - z_near[z_near.size() - 2];
-  const std::vector<double> z_far = detail::geometric_cells(s.extent.vertical * c - near, 6 * f, dz_last);
+  const std::vector<double> z_far = detail::geometric_cells(s.extent.vertical * c - near, count(6), dz_last);
   std::vector<double> zeta = z_near;  // distance above the surface at the reference height, 0 .. vertical * c
   for (std::size_t n = 1; n < z_far.size(); ++n) zeta.push_back(near + z_far[n]);
   const int nz = static_cast<int>(zeta.size()) - 1;  // cells above (and below) the wing layer

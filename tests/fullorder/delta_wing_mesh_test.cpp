@@ -190,6 +190,24 @@ TEST(DeltaWingMesh, Delta80SharpCoarse) {
   EXPECT_LT(fs, 1e-11);
 }
 
+// cells_scale thins the lattice counts (campaign grids below coarse): the counts follow the rounding rule
+// (x 12+32+14 -> 9+24+11, y 2 (14+10) -> 2 (11+8), z 2 (12+6)+1 -> 2 (9+5)+1 at 0.75, minus the wing's
+// cells), and the wing stays exact: closed surface, planform within the truncated-apex bound, free stream.
+TEST(DeltaWingMesh, CellsScaleThinsTheLatticeAndKeepsTheWing) {
+  DeltaWingSpec spec = delta80_spec("sharp");
+  spec.cells_scale = 0.75;
+  double seconds = 0.0;
+  const Mesh mesh = timed(spec, &seconds);
+  report("delta80 sharp coarse, cells_scale 0.75", mesh, seconds);
+  EXPECT_EQ(mesh.num_cells(), 44 * 38 * 29 - 24 * 22 * 1);
+  const SurfaceMeasures wing = measure(mesh, {"wing"});
+  for (int d = 0; d < 3; ++d) EXPECT_LT(std::abs(wing.area_vector_sum[d]), 1e-13 * wing.wetted) << "axis " << d;
+  EXPECT_NEAR(wing.upper_projection, spec.planform_area(), truncated_apex_bound(mesh, spec));
+  EXPECT_LT(free_stream_residual(mesh), 1e-11);
+  spec.cells_scale = 0.3;
+  EXPECT_NE(spec.validate().find("cells_scale"), std::string::npos);
+}
+
 TEST(DeltaWingMesh, Delta80RoundedCoarseAndOversetExtent) {
   DeltaWingSpec spec = delta80_spec("rounded");
   double seconds = 0.0;

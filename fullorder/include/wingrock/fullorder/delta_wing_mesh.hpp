@@ -27,7 +27,9 @@
 // per flap can be integrated), "farfield" (the six sides of the lattice box).
 //
 // Levels: coarse / medium / fine double the cells in every direction (coarse is sized for a few-minute
-// Euler solve, ~1e5 cells); wall_spacing is halved per level from the coarse value.
+// Euler solve, ~1e5 cells); wall_spacing is halved per level from the coarse value. cells_scale < 1 thins
+// every lattice count of the level by that factor (campaign grids below coarse: 0.75 gives ~0.4x the
+// cells) keeping the wall spacing and the clustering.
 
 #include <string>
 #include <string_view>
@@ -98,6 +100,9 @@ struct DeltaWingSpec {
   // First cell height normal to the wing at the coarse level (halved per level), m. The default suits
   // Euler. For RANS at 25 m/s (seed 002, Re_c = 1.8e6) y+ ~ 1 needs ~ 1.5e-5 m at the finest level used.
   double wall_spacing = 0.001;
+  // Multiplies every lattice cell count of the level (each rounded, at least 2; the one-cell wing layer of
+  // the coarse level and the flap gap counts are kept); in [0.4, 1].
+  double cells_scale = 1.0;
   OuterExtent extent;
 
   std::string validate() const;  // empty when valid; else names the option and the violated constraint
