@@ -42,6 +42,14 @@ OptionTable make_table() {
   t.declare(optional_option_spec("set.*.frequency_Hz", T::number_array, "Hz", "forced: oscillation frequencies", greater_than(0.0)));
   t.declare(option_spec("set.*.cycles", T::number, 2.0, "", "forced: oscillation cycles per case", greater_than(0.0)));
   t.declare(option_spec("set.*.steps_per_cycle", T::integer, std::int64_t{100}, "", "forced: time steps per cycle", at_least(4)));
+  t.declare(option_spec("set.*.settle_steps", T::integer, std::int64_t{0}, "",
+                 "forced, free: > 0 starts each case from a developed flow instead of an impulsive start: a "
+                 "precursor run with the wing held at the start angle (settle_steps steps of 1000 x the case's "
+                 "time step, settle_inner_iterations inner iterations each; cases/<name>/settle/) whose "
+                 "checkpoint the case starts from (time.initial_state)",
+                 at_least(0)));
+  t.declare(option_spec("set.*.settle_inner_iterations", T::integer, std::int64_t{100}, "",
+                 "forced, free: inner iterations per precursor step (settle_steps)", at_least(1)));
   t.declare(optional_option_spec("set.*.omega_hat", T::number_array, "",
                           "rotary: conical rotation rates Omega b / (2 V) about the free-stream direction"));
   t.declare(optional_option_spec("set.*.inertia_kg_m2", T::number, "kg m^2", "free: roll inertia of the rig", greater_than(0.0)));
@@ -90,9 +98,10 @@ const std::set<std::string> kKeptMotionKeys = {"parent", "axis", "origin_m", "ax
 const std::map<std::string, std::set<std::string>>& kind_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
       {"static", {"phi_deg"}},
-      {"forced", {"node", "phi0_deg", "amplitude_deg", "frequency_Hz", "cycles", "steps_per_cycle"}},
+      {"forced", {"node", "phi0_deg", "amplitude_deg", "frequency_Hz", "cycles", "steps_per_cycle", "settle_steps",
+                  "settle_inner_iterations"}},
       {"free", {"node", "phi0_deg", "inertia_kg_m2", "coulomb_friction_N_m", "viscous_friction_N_m_s", "coupling",
-                "time_step_s", "duration_s"}},
+                "time_step_s", "duration_s", "settle_steps", "settle_inner_iterations"}},
       {"rotary", {"node", "omega_hat", "time_step_s", "duration_s"}},
   };
   return keys;
@@ -219,12 +228,46 @@ CampaignPlan load_campaign(const std::filesystem::path& file, const std::string&
       if (!base["motion"][node].as_table())
         fail(o, key + ".node", "the base case " + base_path.string() + " has no [motion." + node + "] table");
     }
-    auto add = [&](CampaignCase c, toml::table t, const std::string& description, const std::string& list_key) {
+    const std::int64_t settle_steps = kind == "forced" || kind == "free" ? integer_of("settle_steps") : 0;
+    // The precursor of a case that starts at angle start_deg with time step dt: the wing held there
+    // (law "fixed"), steps of 1000 dt (the physical-time term ~ 1e-3 of the pseudo-time one: a steady
+    // solve), its checkpoint every step; the case starts from it.
+    auto settle_case = [&](const toml::table& t, double start_deg, double dt) {
+      toml::table s = t;
+      toml::table& motion = *s["motion"][node].as_table();
+      for (auto it = motion.begin(); it != motion.end();) {
+        const std::string k(it->first.str());
+        it = kKeptMotionKeys.count(k) ? std::next(it) : motion.erase(it);
+      }
+      motion.insert_or_assign("law", "fixed");
+      motion.insert_or_assign("theta0_deg", start_deg);
+      toml::table& time = *s["time"].as_table();
+      time.erase("steps_per_period");
+      time.erase("initial_state");
+      time.insert_or_assign("time_step_s", 1000.0 * dt);
+      time.insert_or_assign("steps", settle_steps);
+      time.insert_or_assign("inner_iterations", integer_of("settle_inner_iterations"));
+      set_value(s, "output.checkpoint_interval", std::int64_t{1});
+      return s;
+    };
+    auto add = [&](CampaignCase c, toml::table t, const std::string& description, const std::string& list_key,
+                   double start_deg = 0.0, double dt = 0.0) {
       if (!names.insert(c.name).second) fail(o, list_key, "two cases named '" + c.name + "' (a value is listed twice)");
+      const std::string head = "# case " + c.name + " of campaign " + file.filename().string() + " (set '" + set + "': " + description + ")\n";
+      if (settle_steps > 0) {
+        if (!(dt > 0.0)) fail(o, key + ".settle_steps", "needs the case's time step (give " + key + ".time_step_s)");
+        toml::table s = settle_case(t, start_deg, dt);
+        set_value(s, "output.record_name", c.name + "_settle");
+        std::ostringstream settle;
+        settle << "# precursor of " << c.name << ": the wing held at " << value_text(start_deg) << " deg (" << key
+               << ".settle_steps)\n"
+               << toml::toml_formatter(s) << "\n";
+        c.settle_toml = settle.str();
+        set_value(t, "time.initial_state", std::string("settle/checkpoint.h5"));
+        c.cost += static_cast<double>(settle_steps * integer_of("settle_inner_iterations")) / 10.0;
+      }
       std::ostringstream text;
-      text << "# case " << c.name << " of campaign " << file.filename().string() << " (set '" << set << "': " << description
-           << ")\n"
-           << toml::toml_formatter(t) << "\n";
+      text << head << toml::toml_formatter(t) << "\n";
       c.case_toml = text.str();
       plan.cases.push_back(std::move(c));
     };
@@ -282,7 +325,7 @@ CampaignPlan load_campaign(const std::filesystem::path& file, const std::string&
               c.cost = static_cast<double>(steps);
               add(c, t, "theta " + value_text(theta_deg) + " deg, phi0 " + value_text(phi0) + " deg, amplitude " +
                             value_text(amplitude) + " deg, " + value_text(frequency) + " Hz",
-                  key + ".frequency_Hz");
+                  key + ".frequency_Hz", phi0, 1.0 / (frequency * static_cast<double>(per_cycle)));
             }
       } else {
         const bool free = kind == "free";
@@ -322,7 +365,7 @@ CampaignPlan load_campaign(const std::filesystem::path& file, const std::string&
           set_value(t, "output.record_name", c.name);
           c.cost = static_cast<double>(time["steps"].value<std::int64_t>().value_or(1));
           add(c, t, "theta " + value_text(theta_deg) + " deg, " + (free ? "phi0 " + value_text(v) + " deg" : "Omega_hat " + value_text(v)),
-              key + (free ? ".phi0_deg" : ".omega_hat"));
+              key + (free ? ".phi0_deg" : ".omega_hat"), free ? v : 0.0, dt);
         }
       }
     }

@@ -35,6 +35,10 @@ struct CampaignCase {
   double theta = 0.0;     // rad, sting pitch
   double phi = 0.0;       // rad, roll angle (static)
   std::string case_toml;  // the complete case file
+  // Forced and free cases with settle_steps > 0: the precursor run (the wing held at the case's start
+  // angle, settle.toml in the case folder, run into settle/) whose flow the case starts from
+  // (case_toml has time.initial_state = "settle/checkpoint.h5"); empty = an impulsive start.
+  std::string settle_toml;
   double cost = 1.0;      // relative cost estimate (largest first)
 };
 

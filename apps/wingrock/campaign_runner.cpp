@@ -44,18 +44,48 @@ class NullBuffer : public std::streambuf {
   int overflow(int c) override { return c; }
 };
 
+// The solver's output silenced (a campaign prints its own progress).
+CommandContext quiet_context(const CommandContext& context) {
+  static NullBuffer null_buffer;
+  static std::ostream null_stream(&null_buffer);
+  return CommandContext{null_stream, null_stream, true, context.command_line};
+}
+
+// The precursor of a settled case (CampaignCase::settle_toml, written by prepare_case as settle.toml):
+// run into case_dir/settle/ unless its summary says completed; resumed from its checkpoint when there is
+// one. Throws CampaignInterrupted / std::runtime_error as the case itself would.
+void run_settle(const CampaignCase& c, const fs::path& case_dir, const CommandContext& quiet) {
+  const fs::path dir = case_dir / "settle";
+  const fs::path summary_path = dir / "summary.json";
+  auto summary = [&] {
+    json j;
+    if (fs::exists(summary_path)) j = json::parse(read_text(summary_path), nullptr, false);
+    return j.is_object() ? j : json::object();
+  };
+  if (summary().value("stop_reason", "") == "completed") return;
+  SolveSettings s;
+  s.case_file = (case_dir / "settle.toml").string();
+  s.out = dir.string();
+  s.resume = fs::exists(dir / "checkpoint.h5");
+  const int code = run_solve(s, quiet);
+  const json j = summary();
+  if (j.value("stop_reason", "") == "interrupted")
+    throw CampaignInterrupted("case " + c.name + " interrupted in its precursor (settle/; rerun to resume)");
+  if (code != 0 || j.value("stop_reason", "") != "completed")
+    throw std::runtime_error("the precursor run (settle.toml) exited with code " + std::to_string(code) + " (" +
+                             j.value("stop_reason", std::string("?")) + ")");
+}
+
 }  // namespace
 
 CaseRunner solve_case_runner(const CommandContext& context) {
   return [&context](const CampaignCase& c, const fs::path& case_dir, bool resume) {
-    static NullBuffer null_buffer;
-    static std::ostream null_stream(&null_buffer);
+    if (!c.settle_toml.empty()) run_settle(c, case_dir, quiet_context(context));
     SolveSettings s;
     s.case_file = (case_dir / "case.toml").string();
     s.out = (case_dir / "solve").string();
     s.resume = resume;
-    const CommandContext quiet{null_stream, null_stream, true, context.command_line};
-    const int code = run_solve(s, quiet);
+    const int code = run_solve(s, quiet_context(context));
     const fs::path summary_path = case_dir / "solve" / "summary.json";
     json summary;
     if (fs::exists(summary_path)) summary = json::parse(read_text(summary_path), nullptr, false);
@@ -106,6 +136,8 @@ CaseRunner solve_case_runner(const CommandContext& context) {
 bool case_complete(const CampaignCase& c, const fs::path& case_dir) {
   if (!fs::exists(case_dir / "record.h5") || !fs::exists(case_dir / "case.toml")) return false;
   if (read_text(case_dir / "case.toml") != c.case_toml) return false;
+  if (!c.settle_toml.empty() && (!fs::exists(case_dir / "settle.toml") || read_text(case_dir / "settle.toml") != c.settle_toml))
+    return false;
   try {
     const datasets::Campaign done = datasets::read_campaign(case_dir / "record.h5");
     return !done.records.empty();
@@ -118,10 +150,14 @@ namespace {
 
 // Prepares the folder of a case that is not complete; returns whether the solver can resume.
 bool prepare_case(const CampaignCase& c, const fs::path& case_dir) {
-  const fs::path planned = case_dir / "case.toml";
-  if (fs::exists(planned) && read_text(planned) != c.case_toml) fs::remove_all(case_dir);  // the plan changed
+  const fs::path planned = case_dir / "case.toml", settle = case_dir / "settle.toml";
+  const bool changed = (fs::exists(planned) && read_text(planned) != c.case_toml) ||
+                       (fs::exists(settle) != !c.settle_toml.empty()) ||
+                       (fs::exists(settle) && read_text(settle) != c.settle_toml);
+  if (changed) fs::remove_all(case_dir);  // the plan changed
   fs::create_directories(case_dir);
   fs::remove(case_dir / "record.h5");
+  if (!c.settle_toml.empty() && !fs::exists(settle)) write_text_atomically(settle, c.settle_toml);
   if (!fs::exists(planned)) write_text_atomically(planned, c.case_toml);
   return fs::exists(case_dir / "solve" / "checkpoint.h5");
 }

@@ -174,6 +174,63 @@ duration_s = 0.08
   EXPECT_NEAR(free->conditions.inertia, 0.05, 1e-15);
 }
 
+// settle_steps: the case starts from the flow of a precursor with the wing held at the release angle.
+// The campaign's record equals the two runs made by hand (`wingrock solve settle.toml --out settle`, then
+// `wingrock solve case.toml`), bit for bit, and differs from the impulsive start's (the same case
+// without settle_steps): the wiring, not the physics, is what this checks.
+TEST(CampaignCommand, SettledCasesStartFromTheirHeldPrecursor) {
+  TempDir dir("campaign_settle");
+  dir.write("rolling.toml", kRollingBase);
+  const std::string set = R"(
+[set.release]
+kind = "free"
+theta_deg = [5.0]
+phi0_deg = [10.0]
+inertia_kg_m2 = 0.05
+time_step_s = 0.02
+duration_s = 0.08
+)";
+  const std::string file = dir.write("c.toml", "[campaign]\nbase_case = \"rolling.toml\"\n" + set +
+                                                   "settle_steps = 2\nsettle_inner_iterations = 40\n");
+  const CampaignPlan plan = load_campaign(file);
+  ASSERT_EQ(plan.cases.size(), 1u);
+  const CampaignCase& c = plan.cases[0];
+  EXPECT_NE(c.case_toml.find("initial_state = 'settle/checkpoint.h5'"), std::string::npos) << c.case_toml;
+  EXPECT_NE(c.settle_toml.find("law = 'fixed'"), std::string::npos) << c.settle_toml;
+  EXPECT_NE(c.settle_toml.find("theta0_deg = 10.0"), std::string::npos) << c.settle_toml;
+  EXPECT_NE(c.settle_toml.find("time_step_s = 20.0"), std::string::npos) << c.settle_toml;
+  EXPECT_NE(c.settle_toml.find("inner_iterations = 40"), std::string::npos) << c.settle_toml;
+  const RunResult r = run({"--quiet", "campaign", file});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const fs::path case_dir = dir.path() / "campaign" / "cases" / c.name;
+  ASSERT_TRUE(fs::exists(case_dir / "settle" / "checkpoint.h5"));
+
+  // By hand, in a copy of the case folder's two files.
+  const fs::path hand = dir.path() / "hand";
+  fs::create_directories(hand);
+  fs::copy_file(case_dir / "settle.toml", hand / "settle.toml");
+  fs::copy_file(case_dir / "case.toml", hand / "case.toml");
+  ASSERT_EQ(run({"--quiet", "solve", (hand / "settle.toml").string(), "--out", (hand / "settle").string()}).code, 0);
+  ASSERT_EQ(run({"--quiet", "solve", (hand / "case.toml").string(), "--out", (hand / "solve").string()}).code, 0);
+  const ds::Campaign store = ds::read_campaign(dir.path() / "campaign" / "campaign.h5");
+  const ds::Record* campaign_record = store.find(c.name);
+  const ds::Campaign by_hand = ds::read_campaign(hand / "solve" / "campaign.h5");
+  ASSERT_TRUE(campaign_record && by_hand.find(c.name));
+  EXPECT_EQ(campaign_record->column("Cl"), by_hand.find(c.name)->column("Cl"));
+  EXPECT_EQ(campaign_record->column("phi"), by_hand.find(c.name)->column("phi"));
+
+  const std::string impulsive = dir.write("i.toml", "[campaign]\nbase_case = \"rolling.toml\"\ndirectory = \"imp\"\n" + set);
+  ASSERT_EQ(run({"--quiet", "campaign", impulsive}).code, 0);
+  const ds::Campaign impulsive_store = ds::read_campaign(dir.path() / "imp" / "campaign.h5");
+  const ds::Record* started = impulsive_store.find(c.name);
+  ASSERT_TRUE(started);
+  EXPECT_NE(started->column("Cl")[0], campaign_record->column("Cl")[0]);
+  // A rerun finds the case complete (the precursor's file is part of the plan).
+  const RunResult again = run({"campaign", file});
+  EXPECT_EQ(again.code, 0);
+  EXPECT_EQ(again.err.find("starting"), std::string::npos) << again.err;
+}
+
 TEST(CampaignPlan, BadFilesNameTheKey) {
   TempDir dir("campaign_bad");
   dir.write("base.toml", kBase);
