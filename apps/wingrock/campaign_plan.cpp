@@ -45,11 +45,13 @@ OptionTable make_table() {
   t.declare(option_spec("set.*.settle_steps", T::integer, std::int64_t{0}, "",
                  "forced, free: > 0 starts each case from a developed flow instead of an impulsive start: a "
                  "precursor run with the wing held at the start angle (settle_steps steps of 1000 x the case's "
-                 "time step, settle_inner_iterations inner iterations each; cases/<name>/settle/) whose "
+                 "time step, each to settle_drop_orders or settle_inner_iterations; cases/<name>/settle/) whose "
                  "checkpoint the case starts from (time.initial_state)",
                  at_least(0)));
   t.declare(option_spec("set.*.settle_inner_iterations", T::integer, std::int64_t{100}, "",
-                 "forced, free: inner iterations per precursor step (settle_steps)", at_least(1)));
+                 "forced, free: inner iterations per precursor step (settle_steps), at most", at_least(1)));
+  t.declare(option_spec("set.*.settle_drop_orders", T::number, 5.0, "",
+                 "forced, free: orders of inner residual drop that end a precursor step", greater_than(0.0)));
   t.declare(optional_option_spec("set.*.omega_hat", T::number_array, "",
                           "rotary: conical rotation rates Omega b / (2 V) about the free-stream direction"));
   t.declare(optional_option_spec("set.*.inertia_kg_m2", T::number, "kg m^2", "free: roll inertia of the rig", greater_than(0.0)));
@@ -99,9 +101,9 @@ const std::map<std::string, std::set<std::string>>& kind_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
       {"static", {"phi_deg"}},
       {"forced", {"node", "phi0_deg", "amplitude_deg", "frequency_Hz", "cycles", "steps_per_cycle", "settle_steps",
-                  "settle_inner_iterations"}},
+                  "settle_inner_iterations", "settle_drop_orders"}},
       {"free", {"node", "phi0_deg", "inertia_kg_m2", "coulomb_friction_N_m", "viscous_friction_N_m_s", "coupling",
-                "time_step_s", "duration_s", "settle_steps", "settle_inner_iterations"}},
+                "time_step_s", "duration_s", "settle_steps", "settle_inner_iterations", "settle_drop_orders"}},
       {"rotary", {"node", "omega_hat", "time_step_s", "duration_s"}},
   };
   return keys;
@@ -247,6 +249,7 @@ CampaignPlan load_campaign(const std::filesystem::path& file, const std::string&
       time.insert_or_assign("time_step_s", 1000.0 * dt);
       time.insert_or_assign("steps", settle_steps);
       time.insert_or_assign("inner_iterations", integer_of("settle_inner_iterations"));
+      time.insert_or_assign("inner_drop_orders", number_of("settle_drop_orders"));
       set_value(s, "output.checkpoint_interval", std::int64_t{1});
       return s;
     };

@@ -27,13 +27,6 @@ class CampaignInterrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 datasets::Column column(std::string name, std::vector<double> values, std::string unit) {
   return datasets::Column{std::move(name), std::move(values), std::move(unit)};
 }

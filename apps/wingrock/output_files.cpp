@@ -1,6 +1,7 @@
 #include "wingrock/output_files.hpp"
 
 #include <fstream>
+#include <sstream>
 #include <system_error>
 
 #include "wingrock/command_context.hpp"
@@ -30,6 +31,13 @@ void write_text_atomically(const fs::path& path, const std::string& content) {
     fs::remove(temporary, ignored);
     throw std::runtime_error(path.string() + ": cannot move the file into place: " + error.message());
   }
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 void check_output_file(const fs::path& path, const std::string& option) {

@@ -10,6 +10,8 @@ namespace wingrock::cli {
 
 // Writes `content` to `path` atomically (temporary sibling + rename). Throws std::runtime_error.
 void write_text_atomically(const std::filesystem::path& path, const std::string& content);
+// The bytes of a file written so (or any file); empty when it is missing or unreadable.
+std::string read_text(const std::filesystem::path& path);
 
 // Checks, before any computation, that `path` can later be written as a file (its directory exists
 // and it is not a directory). Throws UsageError naming `option`.

@@ -37,13 +37,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // FNV-1a 64 as 16 hex digits.
 struct Fingerprint {
   std::uint64_t h = 1469598103934665603ull;
