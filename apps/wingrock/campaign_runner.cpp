@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string_view>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -44,6 +45,40 @@ CommandContext quiet_context(const CommandContext& context) {
   return CommandContext{null_stream, null_stream, true, context.command_line};
 }
 
+// Forwards the solver's per-step progress lines ("solve: step ...", which carry the time left) of a
+// running case to the campaign's stderr, prefixed with the case name, at most one per `interval`
+// (and the first); everything else the solver prints is dropped.
+class StepProgressBuffer : public std::streambuf {
+ public:
+  StepProgressBuffer(std::ostream& to, std::string prefix, std::chrono::seconds interval)
+      : to_(to), prefix_(std::move(prefix)), interval_(interval) {}
+
+ protected:
+  int overflow(int c) override {
+    if (c == traits_type::eof()) return c;
+    if (c != '\n') {
+      line_.push_back(static_cast<char>(c));
+      return c;
+    }
+    constexpr std::string_view kStep = "solve: step ";
+    const auto now = std::chrono::steady_clock::now();
+    if (line_.rfind(kStep, 0) == 0 && (!shown_ || now - last_ >= interval_)) {
+      to_ << prefix_ << line_.substr(kStep.size() - 5) << "\n" << std::flush;
+      last_ = now;
+      shown_ = true;
+    }
+    line_.clear();
+    return c;
+  }
+
+ private:
+  std::ostream& to_;
+  std::string prefix_, line_;
+  std::chrono::seconds interval_;
+  std::chrono::steady_clock::time_point last_{};
+  bool shown_ = false;
+};
+
 // The precursor of a settled case (CampaignCase::settle_toml, written by prepare_case as settle.toml):
 // run into case_dir/settle/ unless its summary says completed; resumed from its checkpoint when there is
 // one. Throws CampaignInterrupted / std::runtime_error as the case itself would.
@@ -73,12 +108,17 @@ void run_settle(const CampaignCase& c, const fs::path& case_dir, const CommandCo
 
 CaseRunner solve_case_runner(const CommandContext& context) {
   return [&context](const CampaignCase& c, const fs::path& case_dir, bool resume) {
-    if (!c.settle_toml.empty()) run_settle(c, case_dir, quiet_context(context));
+    const CommandContext quiet = quiet_context(context);
+    if (!c.settle_toml.empty()) run_settle(c, case_dir, quiet);
     SolveSettings s;
     s.case_file = (case_dir / "case.toml").string();
     s.out = (case_dir / "solve").string();
     s.resume = resume;
-    const int code = run_solve(s, quiet_context(context));
+    // Unsteady cases run for hours: their step lines (step n/N, time left) every minute.
+    StepProgressBuffer progress(context.err, "campaign: " + c.name + ": ", std::chrono::seconds(60));
+    std::ostream progress_stream(&progress);
+    const CommandContext forwarding{quiet.out, progress_stream, false, context.command_line};
+    const int code = run_solve(s, context.quiet || c.kind == "static" ? quiet : forwarding);
     const fs::path summary_path = case_dir / "solve" / "summary.json";
     json summary;
     if (fs::exists(summary_path)) summary = json::parse(read_text(summary_path), nullptr, false);

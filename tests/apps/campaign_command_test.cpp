@@ -220,7 +220,9 @@ duration_s = 0.08
   EXPECT_EQ(campaign_record->column("phi"), by_hand.find(c.name)->column("phi"));
 
   const std::string impulsive = dir.write("i.toml", "[campaign]\nbase_case = \"rolling.toml\"\ndirectory = \"imp\"\n" + set);
-  ASSERT_EQ(run({"--quiet", "campaign", impulsive}).code, 0);
+  const RunResult shown = run({"campaign", impulsive});  // not quiet: the running case's first step line is shown
+  ASSERT_EQ(shown.code, 0) << shown.err;
+  EXPECT_NE(shown.err.find("campaign: " + c.name + ": step 1/4"), std::string::npos) << shown.err;
   const ds::Campaign impulsive_store = ds::read_campaign(dir.path() / "imp" / "campaign.h5");
   const ds::Record* started = impulsive_store.find(c.name);
   ASSERT_TRUE(started);
