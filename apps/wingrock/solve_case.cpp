@@ -145,6 +145,21 @@ OptionTable make_table() {
   t.declare(option_spec("numerics.gradient_stencil", T::choice, std::string("face"), "",
                 "least-squares stencil: face neighbours, or every cell sharing a node (robust on tetrahedra)", {},
                 {"face", "vertex"}));
+  t.declare(option_spec("numerics.cell_gradient", T::choice, sp.cell_gradient, "",
+                "cell gradients (reconstruction, viscous faces, limiter, turbulence model): linear (least squares over "
+                "numerics.gradient_stencil; O(h) where the stencil is not symmetric about the centre, e.g. the vertex "
+                "stencil of tetrahedra) or quadratic_fit (quadratic least squares over the same stencil, its boundary "
+                "faces and symmetry-plane mirror images: O(h^2); what makes Navier-Stokes second order on tetrahedra; "
+                "cells without a well-conditioned fit, e.g. one hexahedral layer with the face stencil, keep linear)",
+                {}, fo::cell_gradient_names()));
+  t.declare(option_spec("numerics.viscous_face_gradient", T::choice, sp.viscous_face_gradient, "",
+                "navier_stokes, rans: interior-face gradients of the viscous fluxes: average (the two cell gradients "
+                "averaged, corrected along the centre-to-centre line; O(h) where the face centroid is off that line, "
+                "i.e. on tetrahedra and prisms) or quadratic_fit (value and gradient at the face centroid by a "
+                "face-centred quadratic least-squares fit: a second-order face flux, but alone not a second-order "
+                "solution on tetrahedra, see numerics.cell_gradient; faces without a well-conditioned fit, e.g. one "
+                "hexahedral layer with the face stencil, keep average)",
+                {}, fo::viscous_face_gradient_names()));
   t.declare(option_spec("numerics.entropy_fix", T::number, sp.flux_options.entropy_fix, "",
                 "roe: Harten's delta as a fraction of the sound speed", at_least(0)));
   t.declare(option_spec("numerics.low_mach", T::boolean, sp.flux_options.low_mach, "", "roe: Rieper's low-Mach correction"));
@@ -431,6 +446,13 @@ SolveCase finish_case(SolveCase c) {
     fail_key(c, "numerics.first_order_iterations", "needs numerics.order = 2 (the whole run is first order)");
   c.spatial.limiter_k = o.number("numerics.limiter_k");
   c.spatial.gradient_stencil = o.string("numerics.gradient_stencil") == "vertex" ? fo::GradientStencil::vertex : fo::GradientStencil::face;
+  c.spatial.cell_gradient = o.string("numerics.cell_gradient");
+  c.spatial.viscous_face_gradient = o.string("numerics.viscous_face_gradient");
+  if (c.spatial.model == fo::FlowModel::euler) {
+    if (o.given("numerics.viscous_face_gradient"))
+      fail_key(c, "numerics.viscous_face_gradient", "used only by model.equations = \"navier_stokes\" or \"rans\" (this case: \"euler\")");
+    c.options.erase("numerics.viscous_face_gradient");
+  }
   c.spatial.flux_options.entropy_fix = o.number("numerics.entropy_fix");
   c.spatial.flux_options.low_mach = o.boolean("numerics.low_mach");
   c.spatial.flux_options.reference_mach =

@@ -14,7 +14,23 @@ std::string SpatialOptions::validate() const {
   bool known = false;
   for (const std::string& name : convective_flux_names()) known = known || name == flux;
   if (!known) return "unknown flux '" + flux + "'";
+  known = false;
+  for (const std::string& name : viscous_face_gradient_names()) known = known || name == viscous_face_gradient;
+  if (!known) return "unknown viscous_face_gradient '" + viscous_face_gradient + "'";
+  known = false;
+  for (const std::string& name : cell_gradient_names()) known = known || name == cell_gradient;
+  if (!known) return "unknown cell_gradient '" + cell_gradient + "'";
   return flux_options.validate();
+}
+
+const std::vector<std::string>& cell_gradient_names() {
+  static const std::vector<std::string> names{"linear", "quadratic_fit"};
+  return names;
+}
+
+const std::vector<std::string>& viscous_face_gradient_names() {
+  static const std::vector<std::string> names{"average", "quadratic_fit"};
+  return names;
 }
 
 namespace {
@@ -106,7 +122,7 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
   const double vref = std::max(speed, 0.1 * c_inf);
   limiter_.scale = {free_stream[0], vref, vref, vref, free_stream[4]};
   limiter_.set_geometry(mesh);
-  if (options.model == FlowModel::navier_stokes) face_gradients_ = BoundaryFaceGradients(mesh, gradients_, data_faces(mesh, boundaries));
+  build_fit_operators();
   w_.resize(static_cast<std::size_t>(nc));
   psi_.assign(static_cast<std::size_t>(nc), FlowVector{1, 1, 1, 1, 1});
   grad_.resize(static_cast<std::size_t>(nc));
@@ -166,8 +182,21 @@ void FlowResidual::update_geometry() {
   interior_gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, symmetry_faces(mesh_, boundary_of_patch_),
                                               symmetry_faces(mesh_, boundary_of_patch_));
   limiter_.set_geometry(mesh_);
-  if (options_.model == FlowModel::navier_stokes)
-    face_gradients_ = BoundaryFaceGradients(mesh_, gradients_, data_faces(mesh_, boundary_of_patch_));
+  build_fit_operators();
+}
+
+void FlowResidual::build_fit_operators() {
+  if (options_.cell_gradient == "quadratic_fit") {
+    const std::vector<bool> mirror = symmetry_faces(mesh_, boundary_of_patch_);
+    std::vector<bool> data(mirror.size());
+    for (std::size_t b = 0; b < mirror.size(); ++b) data[b] = !mirror[b];
+    cell_quadratic_ = CellQuadraticGradients(mesh_, gradients_, data, mirror);
+  }
+  if (options_.model != FlowModel::navier_stokes) return;
+  const std::vector<bool> data = data_faces(mesh_, boundary_of_patch_);
+  face_gradients_ = BoundaryFaceGradients(mesh_, gradients_, data);
+  if (options_.viscous_face_gradient == "quadratic_fit")
+    interior_face_gradients_ = InteriorFaceGradients(mesh_, gradients_, data, symmetry_faces(mesh_, boundary_of_patch_));
 }
 
 namespace {
@@ -234,6 +263,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
                               .face;
     }
     gradients_.compute(mesh_, w_, boundary_face_, grad_);
+    if (options_.cell_gradient == "quadratic_fit") cell_quadratic_.compute(w_, boundary_face_, grad_);
     if (second && options_.limiter) limiter_.compute(mesh_, w_, boundary_face_, grad_, psi_);
   }
   const double gas_constant = gas_.gas_constant;
@@ -270,6 +300,18 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
       const Vec3 avg{0.5 * (tl[0] + tr[0]), 0.5 * (tl[1] + tr[1]), 0.5 * (tl[2] + tr[2])};
       g[3] = corrected_face_gradient(avg, t_left, t_right, d);
       temperature = 0.5 * (t_left + t_right);
+      if (interior_face_gradients_.has(f)) {  // value and gradient at the face centroid, not at the centres' midpoint
+        FlowVector wf;
+        const FlowGradient gf = interior_face_gradients_.compute(f, w_, boundary_face_, wf);
+        if (physical(wf)) {
+          for (int i = 0; i < 3; ++i) {
+            g[static_cast<std::size_t>(i)] = gf[static_cast<std::size_t>(1 + i)];
+            velocity[static_cast<std::size_t>(i)] = wf[1 + i];
+          }
+          for (int d = 0; d < 3; ++d) g[3][d] = (gf[4][d] - wf[4] / wf[0] * gf[0][d]) / (wf[0] * gas_constant);
+          temperature = wf[4] / (wf[0] * gas_constant);
+        }
+      }
     } else if (boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[static_cast<std::size_t>(f - ni)])].kind ==
                BoundaryKind::symmetry) {
       // Symmetry plane: the face between the cell and its mirror image (centres 2 d_n apart along n, the

@@ -39,8 +39,22 @@ struct SpatialOptions {
   bool limiter = true;       // Venkatakrishnan (second order only)
   double limiter_k = 5.0;
   GradientStencil gradient_stencil = GradientStencil::face;  // vertex: every cell sharing a node
+  // Navier-Stokes, interior faces: "average" (the two cell gradients averaged plus the correction along the
+  // centre-to-centre line, face values the average of the two cells: O(h) at the face centroid where it
+  // is off that line, i.e. on tetrahedra and prisms) or "quadratic_fit" (InteriorFaceGradients: value and
+  // gradient at the face centroid by a face-centred quadratic least-squares fit, O(h^2); faces without a
+  // usable fit keep "average"). viscous_face_gradient_names().
+  std::string viscous_face_gradient = "average";
+  // Cell gradients (MUSCL reconstruction, viscous "average" faces, limiter, turbulence model): "linear"
+  // (LeastSquaresGradients: O(h) where the stencil is not symmetric about the centre, e.g. the vertex
+  // stencil of tetrahedra) or "quadratic_fit" (CellQuadraticGradients, O(h^2); cells without a usable fit
+  // keep the linear gradient). cell_gradient_names().
+  std::string cell_gradient = "linear";
   std::string validate() const;
 };
+
+const std::vector<std::string>& viscous_face_gradient_names();
+const std::vector<std::string>& cell_gradient_names();
 
 class FlowResidual {
  public:
@@ -115,6 +129,9 @@ class FlowResidual {
   LeastSquaresGradients gradients_;          // every boundary face
   LeastSquaresGradients interior_gradients_;  // symmetry faces only (first pass)
   BoundaryFaceGradients face_gradients_;      // Navier-Stokes: face gradients at prescribed faces
+  InteriorFaceGradients interior_face_gradients_;  // Navier-Stokes with viscous_face_gradient = quadratic_fit
+  CellQuadraticGradients cell_quadratic_;          // cell_gradient = quadratic_fit
+  void build_fit_operators();  // face_gradients_, interior_face_gradients_, cell_quadratic_ from the geometry
   VenkatakrishnanLimiter limiter_;
   std::vector<Vec3> unit_normal_;
   std::vector<double> face_area_;
