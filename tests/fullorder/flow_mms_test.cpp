@@ -51,7 +51,8 @@ BlockMeshSpec spec_for(int n, BlockCellShape shape) {
 }
 
 // L2 (volume-weighted) error of the density and the pressure, relative to their reference magnitudes.
-std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const std::string& flux, double mu) {
+std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const std::string& flux, double mu,
+                                            const std::string& cell_gradient = "linear") {
   const Mesh mesh = block_mesh(spec_for(n, shape));
   Gas gas;
   gas.constant_viscosity = mu;
@@ -67,6 +68,9 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
   if (shape == BlockCellShape::tetra) options.gradient_stencil = GradientStencil::vertex;
   if (const char* st = std::getenv("MMS_STENCIL"))
     options.gradient_stencil = std::string(st) == "face" ? GradientStencil::face : GradientStencil::vertex;
+  options.cell_gradient = cell_gradient;
+  if (const char* fg = std::getenv("MMS_FACE_GRADIENT")) options.viscous_face_gradient = fg;
+  if (const char* cg = std::getenv("MMS_CELL_GRADIENT")) options.cell_gradient = cg;
   FlowResidual residual(mesh, gas, reference, b, options);
   std::vector<FlowVector> outside;
   for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
@@ -87,7 +91,7 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
   pto.cfl_max = 1e5;
   pto.cfl_growth = 2.0;
   pto.residual_drop_orders = 10.0;
-  pto.max_iterations = 200;
+  pto.max_iterations = std::getenv("MMS_MAX_ITERATIONS") ? std::atoi(std::getenv("MMS_MAX_ITERATIONS")) : 200;
   pto.gmres_restart = 60;  // the viscous operator at Re ~ 10 needs longer Krylov spaces than the Euler one
   pto.gmres_max_iterations = 60;
   PseudoTimeSolver solver(residual, pto);
@@ -101,7 +105,7 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
   });
   EXPECT_TRUE(result.converged) << result.stop_reason << " after " << result.iterations << " iterations, "
                                 << result.drop_orders << " orders";
-  double e_rho = 0.0, e_p = 0.0, volume = 0.0, e_in = 0.0, v_in = 0.0;
+  double e_rho = 0.0, e_p = 0.0, volume = 0.0, e_in = 0.0, v_in = 0.0, e_w = 0.0, e_u = 0.0;
   // MMS_DUMP=PREFIX writes PREFIX<n>.csv: per cell x, y, z, density and pressure errors (for looking).
   std::FILE* dump = nullptr;
   if (const char* prefix = std::getenv("MMS_DUMP")) {
@@ -118,6 +122,8 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
                    (w[4] - exact[4]) / reference[4]);
     e_rho += v * std::pow((w[0] - exact[0]) / reference[0], 2);
     e_p += v * std::pow((w[4] - exact[4]) / reference[4], 2);
+    e_u += v * std::pow((w[1] - exact[1]) / reference[1], 2);
+    e_w += v * std::pow(w[3] / reference[1], 2);  // the exact w is 0
     volume += v;
     if (x[0] > 0.25 && x[0] < 0.75 && x[1] > 0.25 && x[1] < 0.75) {
       e_in += v * std::pow((w[0] - exact[0]) / reference[0], 2);
@@ -125,7 +131,9 @@ std::pair<double, double> solve_and_measure(int n, BlockCellShape shape, const s
     }
   }
   if (dump) std::fclose(dump);
-  if (std::getenv("MMS_VERBOSE")) std::printf("  interior L2(rho) %.3e\n", std::sqrt(e_in / v_in));
+  if (std::getenv("MMS_VERBOSE"))
+    std::printf("  interior L2(rho) %.3e  L2(u) %.3e  L2(w) %.3e (relative to u at the centre)\n", std::sqrt(e_in / v_in),
+                std::sqrt(e_u / volume), std::sqrt(e_w / volume));
   std::printf("  %-8s n = %3d  cells %6d  iterations %3d  L2(rho) %.3e  L2(p) %.3e\n", flux.c_str(), n,
               mesh.num_cells(), result.iterations, std::sqrt(e_rho / volume), std::sqrt(e_p / volume));
   return {std::sqrt(e_rho / volume), std::sqrt(e_p / volume)};
@@ -136,18 +144,23 @@ struct Case {
   const char* flux;
   double mu;  // Pa s; 0 = Euler. Roy et al.'s Navier-Stokes case uses mu = 10 (Re ~ 10 on the unit square)
   int coarsest = 12;  // levels coarsest, 2x, 4x cells per direction
+  int levels = 3;     // 2: coarsest and 2x only
+  const char* cell_gradient = "linear";  // SpatialOptions::cell_gradient
 };
 
 class FlowMms : public ::testing::TestWithParam<Case> {};
 
 // Observed order p = log2(e_h / e_{h/2}) on the two finest levels; the issue requires >= 1.9.
 TEST_P(FlowMms, ObservedOrderIsSecond) {
-  const int levels[3] = {GetParam().coarsest, 2 * GetParam().coarsest, 4 * GetParam().coarsest};
-  std::pair<double, double> e[3];
-  for (int i = 0; i < 3; ++i) e[i] = solve_and_measure(levels[i], GetParam().shape, GetParam().flux, GetParam().mu);
-  const double p_rho = std::log2(e[1].first / e[2].first), p_p = std::log2(e[1].second / e[2].second);
-  std::printf("  observed order: rho %.3f  p %.3f (coarser pair: %.3f, %.3f)\n", p_rho, p_p,
-              std::log2(e[0].first / e[1].first), std::log2(e[0].second / e[1].second));
+  const Case& c = GetParam();
+  std::vector<std::pair<double, double>> e;
+  for (int i = 0, n = c.coarsest; i < c.levels; ++i, n *= 2) e.push_back(solve_and_measure(n, c.shape, c.flux, c.mu, c.cell_gradient));
+  const std::size_t f = e.size() - 1;
+  const double p_rho = std::log2(e[f - 1].first / e[f].first), p_p = std::log2(e[f - 1].second / e[f].second);
+  std::printf("  observed order: rho %.3f  p %.3f", p_rho, p_p);
+  if (f >= 2)
+    std::printf(" (coarser pair: %.3f, %.3f)", std::log2(e[f - 2].first / e[f - 1].first), std::log2(e[f - 2].second / e[f - 1].second));
+  std::printf("\n");
   EXPECT_GE(p_rho, 1.9);
   EXPECT_GE(p_p, 1.9);
 }
@@ -158,13 +171,18 @@ INSTANTIATE_TEST_SUITE_P(DistortedHexahedra, FlowMms,
 
 // Tetrahedra (Kuhn split of the same hexahedra, vertex stencil), levels 8, 16, 32 (6144 cells) to stay
 // inside the ctest budget; measured 1.944 / 1.925 on the coarser pair, 1.903 / 1.902 on the finer
-// (docs/verification/steady.md). The Navier-Stokes case on tetrahedra is below 1.9 and not a ctest case:
-// docs/verification/tet-ns-order.md (study, cause, what is left).
-INSTANTIATE_TEST_SUITE_P(DistortedTetrahedra, FlowMms, ::testing::Values(Case{BlockCellShape::tetra, "roe", 0.0, 8}),
+// (docs/verification/steady.md). Navier-Stokes on tetrahedra needs O(h^2) cell gradients
+// (cell_gradient = quadratic_fit; with the linear ones 1.65 / 1.63): levels 8 and 16, the smallest pair
+// that shows the order (docs/verification/tet-ns-order.md: 16 -> 32 gives 2.05 / 2.06 too).
+INSTANTIATE_TEST_SUITE_P(DistortedTetrahedra, FlowMms,
+                         ::testing::Values(Case{BlockCellShape::tetra, "roe", 0.0, 8},
+                                           Case{BlockCellShape::tetra, "roe", 10.0, 8, 2, "quadratic_fit"}),
                          [](const auto& info) { return std::string(info.param.mu > 0.0 ? "navier_stokes" : "euler"); });
 
 // Study driver: MMS_SHAPE = hexa | tetra | prism | pyramid, MMS_MU (Pa s), MMS_LEVELS = "12,24,48,96",
-// plus the switches above; prints the errors and the order of every pair.
+// plus the switches above (MMS_CELL_GRADIENT, MMS_FACE_GRADIENT: SpatialOptions::cell_gradient,
+// viscous_face_gradient; MMS_MAX_ITERATIONS, default 200; MMS_VERBOSE also prints the interior density
+// error and the u and w errors); prints the errors and the order of every pair.
 TEST(FlowMmsStudy, DISABLED_Levels) {
   const std::string shape_name = std::getenv("MMS_SHAPE") ? std::getenv("MMS_SHAPE") : "tetra";
   const BlockCellShape shape = shape_name == "hexa"    ? BlockCellShape::hexa
@@ -191,7 +209,8 @@ TEST(FlowMmsStudy, DISABLED_Levels) {
 // Diagnostic (no solve): the viscous face fluxes of the scheme evaluated on the exact solution (cell
 // centroid values) against the exact viscous flux at the face centroid, by face kind, per level; and the
 // same face formula fed with the exact cell gradients, to separate the gradient error from the face
-// formula. MMS_SHAPE, MMS_LEVELS as in the study.
+// formula; the truncation error summed over fixed 8 x 8 patches (its smooth part) and over the whole
+// domain (the global balance). MMS_SHAPE, MMS_LEVELS, MMS_CELL_GRADIENT, MMS_FACE_GRADIENT as in the study.
 TEST(FlowMmsStudy, DISABLED_ViscousFaceFluxError) {
   const std::string shape_name = std::getenv("MMS_SHAPE") ? std::getenv("MMS_SHAPE") : "tetra";
   const BlockCellShape shape = shape_name == "hexa" ? BlockCellShape::hexa : BlockCellShape::tetra;
@@ -216,9 +235,11 @@ TEST(FlowMmsStudy, DISABLED_ViscousFaceFluxError) {
     options.gradient_stencil = shape == BlockCellShape::tetra ? GradientStencil::vertex : GradientStencil::face;
     if (const char* st = std::getenv("MMS_STENCIL"))
       options.gradient_stencil = std::string(st) == "face" ? GradientStencil::face : GradientStencil::vertex;
+    if (const char* cg = std::getenv("MMS_CELL_GRADIENT")) options.cell_gradient = cg;
     options.model = FlowModel::euler;
     FlowResidual euler(mesh, gas, reference, b, options);
     options.model = FlowModel::navier_stokes;
+    if (const char* fg = std::getenv("MMS_FACE_GRADIENT")) options.viscous_face_gradient = fg;
     FlowResidual ns(mesh, gas, reference, b, options);
     std::vector<FlowVector> outside;
     for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
@@ -288,6 +309,73 @@ TEST(FlowMmsStudy, DISABLED_ViscousFaceFluxError) {
       double* t = touches[ci] ? tau_b : tau_i;
       (touches[ci] ? nb_cells : ni_cells)++;
       for (int k = 0; k < 5; ++k) t[k] += std::pow(r[ci][k] / v - s[k], 2);
+    }
+    // The smooth part of the truncation error: R - S V summed over 8 x 8 fixed patches of the square (by
+    // cell centroid) per unit volume, rms over the 36 patches off the sides; for the whole NS residual
+    // and its viscous part (NS - Euler residual against the viscous source).
+    {
+      constexpr int kPatches = 8;
+      std::vector<std::array<double, 11>> patch(kPatches * kPatches, std::array<double, 11>{});
+      for (Index c = 0; c < mesh.num_cells(); ++c) {
+        const auto ci = static_cast<std::size_t>(c);
+        const Vec3& x = mesh.cell_centroids()[ci];
+        const int px = std::min(kPatches - 1, std::max(0, static_cast<int>(x[0] * kPatches)));
+        const int py = std::min(kPatches - 1, std::max(0, static_cast<int>(x[1] * kPatches)));
+        auto& a = patch[static_cast<std::size_t>(py * kPatches + px)];
+        const FlowVector s1 = test::manufactured_source(x[0], x[1], kLength, gas, mu);
+        const FlowVector s0 = test::manufactured_source(x[0], x[1], kLength, gas, 0.0);
+        const double v = mesh.cell_volumes()[ci];
+        for (int k = 0; k < 5; ++k) {
+          a[static_cast<std::size_t>(k)] += r[ci][k] - s1[k] * v;
+          a[static_cast<std::size_t>(5 + k)] += (r[ci][k] - r_euler[ci][k]) - (s1[k] - s0[k]) * v;
+        }
+        a[10] += v;
+      }
+      double t[10] = {};
+      int used = 0;
+      for (int py = 1; py < kPatches - 1; ++py)
+        for (int px = 1; px < kPatches - 1; ++px) {
+          const auto& a = patch[static_cast<std::size_t>(py * kPatches + px)];
+          for (int k = 0; k < 10; ++k) t[k] += std::pow(a[static_cast<std::size_t>(k)] / a[10], 2);
+          ++used;
+        }
+      std::printf("  smooth truncation (8x8 patches, inner %d) NS mass x-mom y-mom energy: %.3e %.3e %.3e %.3e  viscous part x-mom y-mom energy: %.3e %.3e %.3e\n",
+                  used, std::sqrt(t[0] / used), std::sqrt(t[1] / used), std::sqrt(t[2] / used), std::sqrt(t[4] / used),
+                  std::sqrt(t[6] / used), std::sqrt(t[7] / used), std::sqrt(t[9] / used));
+    }
+    // Global balance on the exact solution: sum over cells of R - S V (mass, x-mom, energy), i.e. the
+    // boundary flux errors plus the source quadrature error, which drive the domain's mean state; and the
+    // prescribed faces' convective and viscous flux errors summed.
+    {
+      double total[5] = {}, conv[5] = {}, visc[5] = {};
+      for (Index c = 0; c < mesh.num_cells(); ++c) {
+        const auto ci = static_cast<std::size_t>(c);
+        const Vec3& x = mesh.cell_centroids()[ci];
+        const FlowVector s = test::manufactured_source(x[0], x[1], kLength, gas, mu);
+        for (int k = 0; k < 5; ++k) total[k] += r[ci][k] - s[k] * mesh.cell_volumes()[ci];
+      }
+      for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
+        if (ns.boundary_of_face(f).kind != BoundaryKind::prescribed) continue;
+        const auto fi = static_cast<std::size_t>(f);
+        const Vec3& xf = mesh.face_centroids()[fi];
+        const Vec3& nrm = ns.unit_normals()[fi];
+        const double area = ns.face_areas()[fi];
+        const FlowVector wf = test::manufactured_primitive(xf[0], xf[1], kLength);
+        const double qn = wf[1] * nrm[0] + wf[2] * nrm[1] + wf[3] * nrm[2];
+        const double energy = wf[4] / (gas.gamma - 1.0) + 0.5 * wf[0] * (wf[1] * wf[1] + wf[2] * wf[2] + wf[3] * wf[3]);
+        const FlowVector fc{wf[0] * qn, wf[0] * wf[1] * qn + wf[4] * nrm[0], wf[0] * wf[2] * qn + wf[4] * nrm[1],
+                            wf[0] * wf[3] * qn + wf[4] * nrm[2], (energy + wf[4]) * qn};
+        const auto ge = test::manufactured_velocity_temperature_gradient(xf[0], xf[1], kLength, gas);
+        VelocityTemperatureGradient g;
+        for (int i = 0; i < 4; ++i) g[static_cast<std::size_t>(i)] = {ge[i][0], ge[i][1], ge[i][2]};
+        const FlowVector fv = viscous_flux({wf[1], wf[2], wf[3]}, g, nrm, mu, kcond);
+        for (int k = 0; k < 5; ++k) {
+          conv[k] += euler.face_fluxes()[fi][k] - fc[k] * area;
+          visc[k] += (euler.face_fluxes()[fi][k] - ns.face_fluxes()[fi][k]) - fv[k] * area;
+        }
+      }
+      std::printf("  global sum R - S V (mass x-mom energy): %.3e %.3e %.3e   prescribed faces: convective %.3e %.3e %.3e  viscous %.3e %.3e %.3e\n",
+                  total[0], total[1], total[4], conv[0], conv[1], conv[4], visc[0], visc[1], visc[4]);
     }
     // Face flux errors: [kind][variant][component]; kind 0 interior, 1 prescribed, 2 symmetry; variant 0
     // the scheme, 1 the same face formula with exact cell gradients (interior faces only).
