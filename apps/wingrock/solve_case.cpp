@@ -149,16 +149,15 @@ OptionTable make_table() {
                 "cell gradients (reconstruction, viscous faces, limiter, turbulence model): linear (least squares over "
                 "numerics.gradient_stencil; O(h) where the stencil is not symmetric about the centre, e.g. the vertex "
                 "stencil of tetrahedra) or quadratic_fit (quadratic least squares over the same stencil, its boundary "
-                "faces and symmetry-plane mirror images: O(h^2); what makes Navier-Stokes second order on tetrahedra; "
-                "cells without a well-conditioned fit, e.g. one hexahedral layer with the face stencil, keep linear)",
+                "faces and symmetry-plane mirror images: O(h^2); what makes Navier-Stokes second order on tetrahedra, "
+                "meant for them, no better than linear on hexahedra; cells without a well-conditioned fit keep linear)",
                 {}, fo::cell_gradient_names()));
   t.declare(option_spec("numerics.viscous_face_gradient", T::choice, sp.viscous_face_gradient, "",
                 "navier_stokes, rans: interior-face gradients of the viscous fluxes: average (the two cell gradients "
                 "averaged, corrected along the centre-to-centre line; O(h) where the face centroid is off that line, "
                 "i.e. on tetrahedra and prisms) or quadratic_fit (value and gradient at the face centroid by a "
                 "face-centred quadratic least-squares fit: a second-order face flux, but alone not a second-order "
-                "solution on tetrahedra, see numerics.cell_gradient; faces without a well-conditioned fit, e.g. one "
-                "hexahedral layer with the face stencil, keep average)",
+                "solution on tetrahedra, see numerics.cell_gradient; faces without a well-conditioned fit keep average)",
                 {}, fo::viscous_face_gradient_names()));
   t.declare(option_spec("numerics.entropy_fix", T::number, sp.flux_options.entropy_fix, "",
                 "roe: Harten's delta as a fraction of the sound speed", at_least(0)));

@@ -13,6 +13,11 @@ namespace {
 // Smallest singular value relative to the largest of the scaled, weighted fit matrix below which a face
 // gets no operator (the fit would amplify the data's noise more than it gains in truncation).
 constexpr double kMinimumRelativeSingularValue = 1e-6;
+// The same for the interior-face and cell fits, which act on every face or cell of the mesh: stricter.
+// Measured: every fit on the tetrahedral MMS meshes (vertex stencil) has a ratio >= 5.8e-3; the face
+// stencil of one hexahedral layer gives its boundary cells 1.8e-4 to 2.4e-4, and with those accepted the
+// hexahedral Navier-Stokes MMS diverged at n = 48.
+constexpr double kMinimumRelativeSingularValueEverywhere = 1e-3;
 
 // Row of the fit matrix for the offset d (scaled by `length`): [1,] x, y, z, x^2/2, y^2/2, z^2/2, xy, xz, yz.
 Eigen::RowVectorXd basis_row(const Vec3& d, double length, bool with_constant) {
@@ -29,7 +34,8 @@ Eigen::RowVectorXd basis_row(const Vec3& d, double length, bool with_constant) {
 // coordinates scaled by length = the largest |dx|: the coefficients (basis_row order) are map * data.
 // with_constant: the value at the centre is an unknown (10 coefficients), else it is known and the data
 // are differences from it (9). False (no operator) for too few points or a badly conditioned fit.
-bool quadratic_fit(const std::vector<Vec3>& dx, bool with_constant, Eigen::MatrixXd& map, double& length) {
+bool quadratic_fit(const std::vector<Vec3>& dx, bool with_constant, Eigen::MatrixXd& map, double& length,
+                   double minimum_ratio = kMinimumRelativeSingularValue) {
   const int unknowns = with_constant ? 10 : 9;
   const auto k = static_cast<Eigen::Index>(dx.size());
   if (k < unknowns) return false;
@@ -47,7 +53,7 @@ bool quadratic_fit(const std::vector<Vec3>& dx, bool with_constant, Eigen::Matri
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
-  if (!(s[unknowns - 1] > kMinimumRelativeSingularValue * s[0])) return false;
+  if (!(s[unknowns - 1] > minimum_ratio * s[0])) return false;
   const Eigen::MatrixXd pinv = svd.matrixV() * s.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
   map = pinv * sqrt_w.asDiagonal();
   return true;
@@ -219,7 +225,7 @@ InteriorFaceGradients::InteriorFaceGradients(const Mesh& mesh, const LeastSquare
       }
       Eigen::MatrixXd map;  // 10 x k
       double length = 0.0;
-      if (!quadratic_fit(dx, true, map, length)) continue;
+      if (!quadratic_fit(dx, true, map, length, kMinimumRelativeSingularValueEverywhere)) continue;
       // Damping along n on the misfit r_R - r_L = (W_R - W_o) - (a_R - a_L) . c (the owner's datum is 0).
       const Eigen::RowVectorXd da = basis_row(dx[right - begin], length, true) - basis_row(dx[0], length, true);
       const Eigen::RowVectorXd misfit = -da * map;
@@ -349,7 +355,7 @@ CellQuadraticGradients::CellQuadraticGradients(const Mesh& mesh, const LeastSqua
       }
       Eigen::MatrixXd map;  // 9 x k
       double length = 0.0;
-      if (!quadratic_fit(dx, false, map, length)) continue;
+      if (!quadratic_fit(dx, false, map, length, kMinimumRelativeSingularValueEverywhere)) continue;
       for (std::size_t p = begin; p < end; ++p) {
         const auto r = static_cast<Eigen::Index>(p - begin);
         weights_[p] = {map(0, r) / length, map(1, r) / length, map(2, r) / length};

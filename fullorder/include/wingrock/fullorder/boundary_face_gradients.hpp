@@ -73,8 +73,9 @@ class BoundaryFaceGradients {
 //
 // As data: per interior face its points (cells, or -1 - b for boundary face b) with a value weight and a
 // gradient weight each, W_f = W_o + sum_k v_k (W_k - W_o), grad W_f = sum_k g_k (W_k - W_o) (o: owner).
-// Faces whose fit has fewer than 10 points or a relative singular value < 1e-6 (the one-layer hexahedral
-// meshes' face stencil, whose points all lie in one plane) get no operator (has() false).
+// Faces whose fit has fewer than 10 points or a relative singular value < 1e-3 (e.g. the one-layer
+// hexahedral face stencil without mirror images: all its points lie in one plane) get no operator
+// (has() false).
 class InteriorFaceGradients {
  public:
   InteriorFaceGradients() = default;
@@ -117,8 +118,9 @@ class InteriorFaceGradients {
 // about the centre (the vertex stencil of tetrahedra), and the MUSCL reconstruction with it left an O(h)
 // part in the density and pressure of the tetrahedral Navier-Stokes MMS (orders 1.65 / 1.63; with these
 // gradients 2.05 / 2.06: docs/verification/tet-ns-order.md). The fit's gradient is O(h^2). Cells without
-// a usable fit (fewer than 9 points, badly conditioned) get no operator (has() false) and keep the
-// linear gradient.
+// a usable fit (fewer than 9 points, relative singular value < 1e-3) get no operator (has() false) and
+// keep the linear gradient. Meant for tetrahedra: on the one-layer hexahedral MMS (face stencil, only
+// part of the cells get a fit) it is no better than the linear gradient (docs/verification/tet-ns-order.md).
 class CellQuadraticGradients {
  public:
   CellQuadraticGradients() = default;
