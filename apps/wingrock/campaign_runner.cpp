@@ -169,8 +169,7 @@ CaseRunner solve_case_runner(const CommandContext& context) {
 bool case_complete(const CampaignCase& c, const fs::path& case_dir) {
   if (!fs::exists(case_dir / "record.h5") || !fs::exists(case_dir / "case.toml")) return false;
   if (read_text(case_dir / "case.toml") != c.case_toml) return false;
-  if (!c.settle_toml.empty() && (!fs::exists(case_dir / "settle.toml") || read_text(case_dir / "settle.toml") != c.settle_toml))
-    return false;
+  if (read_text(case_dir / "settle.toml") != c.settle_toml) return false;  // "" == "" without a precursor
   try {
     const datasets::Campaign done = datasets::read_campaign(case_dir / "record.h5");
     return !done.records.empty();
@@ -184,14 +183,16 @@ namespace {
 // Prepares the folder of a case that is not complete; returns whether the solver can resume.
 bool prepare_case(const CampaignCase& c, const fs::path& case_dir) {
   const fs::path planned = case_dir / "case.toml", settle = case_dir / "settle.toml";
-  const bool changed = (fs::exists(planned) && read_text(planned) != c.case_toml) ||
-                       (fs::exists(settle) != !c.settle_toml.empty()) ||
-                       (fs::exists(settle) && read_text(settle) != c.settle_toml);
-  if (changed) fs::remove_all(case_dir);  // the plan changed
+  // A started case (case.toml written last) whose plan changed starts again from nothing.
+  if (fs::exists(planned) && (read_text(planned) != c.case_toml || read_text(settle) != c.settle_toml))
+    fs::remove_all(case_dir);
   fs::create_directories(case_dir);
   fs::remove(case_dir / "record.h5");
-  if (!c.settle_toml.empty() && !fs::exists(settle)) write_text_atomically(settle, c.settle_toml);
-  if (!fs::exists(planned)) write_text_atomically(planned, c.case_toml);
+  if (!fs::exists(planned)) {
+    if (c.settle_toml.empty()) fs::remove(settle);
+    else write_text_atomically(settle, c.settle_toml);
+    write_text_atomically(planned, c.case_toml);
+  }
   return fs::exists(case_dir / "solve" / "checkpoint.h5");
 }
 
