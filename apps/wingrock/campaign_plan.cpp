@@ -184,7 +184,7 @@ CampaignPlan load_campaign(const std::filesystem::path& file, const std::string&
   const std::filesystem::path here = file.parent_path();
   const std::filesystem::path dir = o.string("campaign.directory");
   if (dir.empty()) fail(o, "campaign.directory", "expected a folder name, got an empty string");
-  plan.directory = dir.is_absolute() ? dir : here / dir;
+  plan.directory = (dir.is_absolute() ? dir : here / dir).lexically_normal();
   plan.description = o.string("campaign.description");
   const std::filesystem::path base = o.string("campaign.base_case");
   plan.base_case = base.is_absolute() ? base : here / base;

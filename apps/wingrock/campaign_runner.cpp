@@ -6,11 +6,20 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <nlohmann/json.hpp>
 
+#include "wingrock/interrupt_guard.hpp"
 #include "wingrock/output_files.hpp"
 #include "wingrock/progress.hpp"
 #include "wingrock/solve_case.hpp"
@@ -198,9 +207,39 @@ bool prepare_case(const CampaignCase& c, const fs::path& case_dir) {
 
 int count_complete(const CampaignPlan& plan, const fs::path& dir) {
   int n = 0;
-  for (const CampaignCase& c : plan.cases) n += fs::exists(dir / "cases" / c.name / "record.h5") ? 1 : 0;
+  for (const CampaignCase& c : plan.cases) n += case_complete(c, dir / "cases" / c.name) ? 1 : 0;
   return n;
 }
+
+// An exclusive advisory lock (flock) on DIR/campaign.lock for the life of the object, so a second
+// campaign process on the same folder is refused instead of running the same cases into the same files.
+// The kernel drops the lock when the process ends, however it ends (kill -9 included): no stale locks.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& file) : fd_(::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
+    if (fd_ < 0) throw std::runtime_error("cannot open the campaign lock " + file.string() + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char holder[32] = {0};
+      const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+      ::close(fd_);
+      std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string("?");
+      while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+      throw std::runtime_error("the campaign folder " + file.parent_path().string() +
+                               " is in use by another wingrock campaign (process " + pid + " holds " + file.string() +
+                               "); wait for it to finish or stop it first");
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+      // The pid is only for the message of a refused second process; the lock itself holds.
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_;
+};
 
 }  // namespace
 
@@ -214,7 +253,8 @@ std::size_t write_campaign_store(const CampaignPlan& plan, const fs::path& dir) 
   std::map<std::string, std::vector<datasets::Record>> sweeps;
   for (const CampaignCase& c : plan.cases) {
     const fs::path record_file = dir / "cases" / c.name / "record.h5";
-    if (!fs::exists(record_file)) continue;
+    // Only cases complete under this plan: a record left by an older plan of the case is not its result.
+    if (!case_complete(c, dir / "cases" / c.name)) continue;
     datasets::Campaign one = datasets::read_campaign(record_file);
     for (datasets::Record& r : one.records) {
       if (c.kind == "static") {
@@ -250,11 +290,16 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
                                 const CommandContext& context) {
   CampaignRunSummary summary;
   summary.cases = static_cast<int>(plan.cases.size());
+  std::unique_ptr<FolderLock> lock;
   if (mpi.rank() == 0) {
     fs::create_directories(dir / "cases");
+    lock = std::make_unique<FolderLock>(dir / "campaign.lock");
     write_text_atomically(dir / "campaign.toml", plan.resolved_toml);
   }
   mpi.barrier();
+  // SIGINT/SIGTERM from here on only raise a flag: the running case stops at its next step with its
+  // checkpoint kept, and no further case starts (each case's own guard nests inside this one).
+  InterruptGuard guard;
 
   // Costliest first; ties in plan order, so every rank sees the same list.
   std::vector<std::size_t> order(plan.cases.size());
@@ -268,6 +313,11 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
   bool interrupted = false;
   std::string interruption;
   for (std::int64_t i = mpi.next_index(); i < static_cast<std::int64_t>(order.size()); i = mpi.next_index()) {
+    if (InterruptGuard::requested()) {
+      interrupted = true;
+      interruption = "interrupted between cases (rerun to continue)";
+      break;
+    }
     const CampaignCase& c = plan.cases[order[static_cast<std::size_t>(i)]];
     const fs::path case_dir = dir / "cases" / c.name;
     if (case_complete(c, case_dir)) {
@@ -298,6 +348,11 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
       interruption = e.what();
       break;
     } catch (const std::exception& e) {
+      if (InterruptGuard::requested()) {  // failed because it was stopped: not a result, resumed on the rerun
+        interrupted = true;
+        interruption = "case " + c.name + " stopped by a signal (" + e.what() + "); rerun to resume";
+        break;
+      }
       write_text_atomically(case_dir / "failed.txt", e.what());
       ++failed;
       failures.push_back(c.name + ": " + e.what());

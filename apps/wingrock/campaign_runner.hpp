@@ -9,12 +9,14 @@
 //   DIR/cases/<name>/solve/        the solver's output folder (its checkpoint.h5 is where a rerun resumes)
 //   DIR/cases/<name>/record.h5     the finished case (a one-record campaign file), written atomically
 //   DIR/cases/<name>/failed.txt    why the case failed (skipped on reruns until removed)
+//   DIR/campaign.lock              flock of the running campaign (rank 0): a second process is refused
 //
 // A case is complete when record.h5 reads back and case.toml equals the planned text; complete cases are
 // skipped, a case with a solver checkpoint resumes from it (bit-identical to an uninterrupted run), anything
 // else starts fresh (a changed plan discards the case's old folder). Every file is replaced by rename, so
 // kill -9 at any moment loses at most one checkpoint interval of each running case and never leaves a
-// partial store. Ranks take cases from a shared counter (MpiSession::next_index), costliest first; only
+// partial store. SIGINT/SIGTERM stop the running case at its next step (checkpoint kept) and start no other;
+// run_campaign then throws. Ranks take cases from a shared counter (MpiSession::next_index), costliest first; only
 // rank 0 writes campaign.h5. The store holds nothing that depends on which rank ran a case.
 
 #include <filesystem>
@@ -53,7 +55,7 @@ bool case_complete(const CampaignCase& c, const std::filesystem::path& case_dir)
 CampaignRunSummary run_campaign(const CampaignPlan& plan, const std::filesystem::path& dir, const CaseRunner& runner,
                                 MpiSession& mpi, const CommandContext& context);
 
-// The store from the finished cases of `plan` in `dir` (static points of one set and theta joined, rows
+// The store from the cases of `plan` complete in `dir` (case_complete: a stale record is left out) in `dir` (static points of one set and theta joined, rows
 // sorted by phi), written atomically to dir/campaign.h5. Returns the number of records.
 std::size_t write_campaign_store(const CampaignPlan& plan, const std::filesystem::path& dir);
 

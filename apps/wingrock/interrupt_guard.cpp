@@ -7,11 +7,12 @@ namespace wingrock::cli {
 
 namespace {
 std::atomic<bool> g_interrupted{false};
+int g_depth = 0;  // guards alive (construction and destruction happen on the main thread)
 extern "C" void on_interrupt(int) { g_interrupted = true; }
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
-  g_interrupted = false;
+  if (g_depth++ == 0) g_interrupted = false;
   previous_int_ = std::signal(SIGINT, on_interrupt);
   previous_term_ = std::signal(SIGTERM, on_interrupt);
 }
@@ -19,6 +20,7 @@ InterruptGuard::InterruptGuard() {
 InterruptGuard::~InterruptGuard() {
   std::signal(SIGINT, previous_int_);
   std::signal(SIGTERM, previous_term_);
+  --g_depth;
 }
 
 bool InterruptGuard::requested() { return g_interrupted.load(); }

@@ -1,23 +1,32 @@
 // wingrock campaign: expansion of a campaign file (names, the rolled wing posed through the free stream by
 // the rig's exact formulas), bad campaign files (FILE:LINE and the key), completion and skipping, kill -9 at
-// several moments followed by a rerun (the store equals an uninterrupted run's, bit for bit), and
+// several moments followed by a rerun (the store equals an uninterrupted run's, bit for bit), SIGTERM
+// likewise (a clean stop, no case marked failed), a second process on a locked folder refused, stale
+// records of replanned cases kept out of the store, and
 // `mpirun -np 2` giving the same store as a serial run. The cases are small Euler channel solves (seconds);
 // the reference of the crash and MPI checks is the serial uninterrupted run of the same campaign.
 
 #include "wingrock/campaign_command.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <thread>
 
 #include "cli_test_support.hpp"
 #include "wingrock/campaign_plan.hpp"
+#include "wingrock/campaign_runner.hpp"
 #include "wingrock/datasets/campaign.hpp"
 #include "wingrock/solve_case.hpp"
 
@@ -307,6 +316,99 @@ TEST(CampaignCommand, KillNineAtAnyMomentThenRerunGivesTheUninterruptedStore) {
   }
   ASSERT_EQ(wait_exit(spawn(dir.path() / "killed", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
   expect_same_store(dir.path() / "reference" / "out" / "campaign.h5", dir.path() / "killed" / "out" / "campaign.h5");
+}
+
+TEST(CampaignCommand, SigtermAtAnyMomentStopsCleanlyAndTheRerunGivesTheUninterruptedStore) {
+  TempDir dir("campaign_term");
+  for (const char* sub : {"reference", "stopped"}) {
+    fs::create_directories(dir.path() / sub);
+    std::ofstream(dir.path() / sub / "base.toml") << kBase;
+    std::ofstream(dir.path() / sub / "c.toml") << campaign_text();
+  }
+  ASSERT_EQ(wait_exit(spawn(dir.path() / "reference", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
+  // SIGTERM inside a case or between cases: the run stops with exit 1 (or had finished: 0), names the
+  // stop, marks no case failed (a stopped case is resumed, not skipped as failed), and the rerun finishes.
+  // The delay doubles until a run finishes before its signal, so signals land at start-up, inside cases
+  // and between them whatever the machine's speed.
+  int stopped_cleanly = 0, code = 1;
+  for (int delay_ms = 10; code != 0 && delay_ms < 60000; delay_ms *= 2) {
+    const std::string err = (dir.path() / ("err" + std::to_string(delay_ms) + ".txt")).string();
+    const pid_t pid = spawn(dir.path() / "stopped",
+                            {"sh", "-c", std::string("exec ") + WINGROCK_EXECUTABLE + " --quiet campaign c.toml 2> " + err});
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGTERM);
+    code = wait_exit(pid);
+    EXPECT_TRUE(code == 0 || code == 1 || code == 128 + SIGTERM) << "exit " << code << " after SIGTERM at " << delay_ms << " ms";
+    if (code == 1) {
+      ++stopped_cleanly;
+      std::ifstream in(err);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_NE(text.find("campaign stopped"), std::string::npos) << text;
+    }
+    for (const auto& entry : fs::recursive_directory_iterator(dir.path() / "stopped"))
+      EXPECT_NE(entry.path().filename(), "failed.txt") << entry.path() << " after SIGTERM at " << delay_ms << " ms";
+  }
+  EXPECT_GE(stopped_cleanly, 1) << "no SIGTERM reached a running campaign";
+  ASSERT_EQ(wait_exit(spawn(dir.path() / "stopped", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
+  expect_same_store(dir.path() / "reference" / "out" / "campaign.h5", dir.path() / "stopped" / "out" / "campaign.h5");
+}
+
+TEST(CampaignRunner, ACaseThatFailsAfterASignalStopsTheCampaignAndIsNotMarkedFailed) {
+  TempDir dir("campaign_term_fail");
+  dir.write("base.toml", kBase);
+  const CampaignPlan plan = load_campaign(dir.write("c.toml", campaign_text()));
+  // The first case gets a SIGTERM and then fails for another reason (as a solver cut short can): the
+  // campaign must stop (not go on to the next case), and the case must stay resumable (no failed.txt).
+  int calls = 0;
+  const CaseRunner runner = [&](const CampaignCase&, const fs::path&, bool) -> std::vector<ds::Record> {
+    ++calls;
+    std::raise(SIGTERM);
+    throw std::runtime_error("the solve exited with code 2 (diverged)");
+  };
+  MpiSession serial;
+  std::ostringstream out, err;
+  const CommandContext context{out, err, true, "test"};
+  EXPECT_THROW(run_campaign(plan, dir.path() / "out", runner, serial, context), std::runtime_error);
+  EXPECT_EQ(calls, 1);
+  for (const auto& entry : fs::recursive_directory_iterator(dir.path() / "out"))
+    EXPECT_NE(entry.path().filename(), "failed.txt") << entry.path();
+}
+
+TEST(CampaignCommand, ASecondProcessOnTheSameFolderIsRefused) {
+  TempDir dir("campaign_lock");
+  dir.write("base.toml", kBase);
+  const std::string file = dir.write("c.toml", campaign_text());
+  // Hold the folder's lock as a running campaign would (flock on out/campaign.lock).
+  fs::create_directories(dir.path() / "out");
+  const std::string lock_file = (dir.path() / "out" / "campaign.lock").string();
+  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  ASSERT_EQ(::write(fd, "4242\n", 5), 5);
+  const RunResult refused = run({"--quiet", "campaign", file});
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_NE(refused.err.find("in use by another wingrock campaign (process 4242"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "campaign.h5"));
+  EXPECT_TRUE(fs::is_empty(dir.path() / "out" / "cases"));
+  ::close(fd);  // the other process ends: the folder is free again
+  const RunResult after = run({"--quiet", "campaign", file});
+  EXPECT_EQ(after.code, 0) << after.err;
+}
+
+TEST(CampaignCommand, TheStoreHoldsOnlyCasesCompleteUnderThePlan) {
+  TempDir dir("campaign_stale");
+  dir.write("base.toml", kBase);
+  const std::string file = dir.write("c.toml", campaign_text());
+  ASSERT_EQ(run({"--quiet", "campaign", file}).code, 0);
+  // A case whose plan changed (here: edited by hand) keeps its old record.h5 until it is rerun; the store
+  // must not count that record as the case's result.
+  const fs::path planned = dir.path() / "out" / "cases" / "static_sweep_a4_p30" / "case.toml";
+  std::ofstream(planned, std::ios::app) << "\n# edited\n";
+  wingrock::cli::write_campaign_store(load_campaign(file), dir.path() / "out");
+  const ds::Campaign store = ds::read_campaign(dir.path() / "out" / "campaign.h5");
+  ASSERT_EQ(store.records.size(), 2u);
+  EXPECT_EQ(store.records[1].name, "static_sweep_a4");
+  EXPECT_EQ(store.records[1].column("phi"), (std::vector<double>{0.0}));  // the edited 30-deg point left out
 }
 
 TEST(CampaignCommand, MpirunWithTwoRanksGivesTheSerialStore) {
