@@ -34,6 +34,10 @@ OptionTable make_table() {
   t.declare(optional_option_spec("set.*.theta_deg", T::number_array, "deg",
                           "sting pitch angles theta (the angle of attack at phi = 0)", in_range(-90.0, 90.0)));
   t.declare(optional_option_spec("set.*.phi_deg", T::number_array, "deg", "static: roll angles phi", in_range(-180.0, 180.0)));
+  t.declare(option_spec("set.*.priority", T::integer, std::int64_t{0}, "",
+                 "cases of sets with a higher priority start first (within one priority: the costliest first, "
+                 "which keeps MPI ranks busy to the end); e.g. the data a model is fitted to before the runs it is "
+                 "checked against"));
   t.declare(option_spec("set.*.node", T::string, std::string("wing"), "",
                  "forced, free, rotary: the motion node of the base case that moves (its [motion.<node>] law is replaced)"));
   t.declare(optional_option_spec("set.*.phi0_deg", T::number_array, "deg", "forced: mean roll angles; free: release angles",
@@ -111,7 +115,7 @@ const std::map<std::string, std::set<std::string>>& kind_keys() {
 
 void check_set_keys(const ResolvedOptions& o, const std::string& set, const std::string& kind) {
   const std::string prefix = "set." + set + ".";
-  const std::set<std::string> common = {"kind", "base_case", "theta_deg"};
+  const std::set<std::string> common = {"kind", "base_case", "theta_deg", "priority"};
   for (const auto& [key, entry] : o.entries()) {
     if (key.rfind(prefix, 0) != 0 || !o.given(key)) continue;
     const std::string name = key.substr(prefix.size());
@@ -291,6 +295,7 @@ CampaignPlan load_campaign(const std::filesystem::path& file, const std::string&
       proto.set = set;
       proto.kind = kind;
       proto.theta = theta_deg * kDeg;
+      proto.priority = integer_of("priority");
       const std::string prefix = kind + "_" + set + "_a" + value_text(theta_deg);
       if (kind == "static") {
         for (double phi_deg : list("phi_deg")) {

@@ -39,7 +39,8 @@ struct CampaignCase {
   // angle, settle.toml in the case folder, run into settle/) whose flow the case starts from
   // (case_toml has time.initial_state = "settle/checkpoint.h5"); empty = an impulsive start.
   std::string settle_toml;
-  double cost = 1.0;      // relative cost estimate (largest first)
+  std::int64_t priority = 0;  // set.<name>.priority: higher starts first
+  double cost = 1.0;      // relative cost estimate (largest first within one priority)
 };
 
 struct CampaignPlan {

@@ -286,6 +286,16 @@ std::size_t write_campaign_store(const CampaignPlan& plan, const fs::path& dir) 
   return store.records.size();
 }
 
+std::vector<std::size_t> start_order(const CampaignPlan& plan) {
+  std::vector<std::size_t> order(plan.cases.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const CampaignCase &x = plan.cases[a], &y = plan.cases[b];
+    return x.priority != y.priority ? x.priority > y.priority : x.cost > y.cost;
+  });
+  return order;
+}
+
 CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, const CaseRunner& runner, MpiSession& mpi,
                                 const CommandContext& context) {
   CampaignRunSummary summary;
@@ -301,11 +311,7 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
   // checkpoint kept, and no further case starts (each case's own guard nests inside this one).
   InterruptGuard guard;
 
-  // Costliest first; ties in plan order, so every rank sees the same list.
-  std::vector<std::size_t> order(plan.cases.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return plan.cases[a].cost > plan.cases[b].cost; });
+  std::vector<std::size_t> order = start_order(plan);
 
   int skipped = 0, ran = 0, failed = 0;
   std::vector<std::string> failures;

@@ -15,8 +15,8 @@
 // skipped, a case with a solver checkpoint resumes from it (bit-identical to an uninterrupted run), anything
 // else starts fresh (a changed plan discards the case's old folder). Every file is replaced by rename, so
 // kill -9 at any moment loses at most one checkpoint interval of each running case and never leaves a
-// partial store. SIGINT/SIGTERM stop the running case at its next step (checkpoint kept) and start no other;
-// run_campaign then throws. Ranks take cases from a shared counter (MpiSession::next_index), costliest first; only
+// partial store. Cases start in start_order. SIGINT/SIGTERM stop the running case at its next step (checkpoint kept) and start no other;
+// run_campaign then throws. Ranks take cases from a shared counter (MpiSession::next_index) in start_order; only
 // rank 0 writes campaign.h5. The store holds nothing that depends on which rank ran a case.
 
 #include <filesystem>
@@ -49,6 +49,10 @@ struct CampaignRunSummary {
 };
 
 bool case_complete(const CampaignCase& c, const std::filesystem::path& case_dir);
+
+// The order cases start in (indices into plan.cases): higher set priority first, then the costliest, ties
+// in plan order — the same list on every rank.
+std::vector<std::size_t> start_order(const CampaignPlan& plan);
 
 // Runs every incomplete case of `plan` into `dir` over the ranks of `mpi`; returns on every rank after
 // all cases are done; rank 0 has written the store.

@@ -242,6 +242,29 @@ duration_s = 0.08
   EXPECT_EQ(again.err.find("starting"), std::string::npos) << again.err;
 }
 
+TEST(CampaignPlan, HigherPrioritySetsStartFirstThenTheCostliest) {
+  TempDir dir("campaign_priority");
+  dir.write("base.toml", kBase);
+  dir.write("rolling.toml", kRollingBase);
+  // Without priorities the 4-step free cases (cost 4) start before the static points (cost 50 each)
+  // only if costlier; with the static set's priority 1 every static point starts first.
+  const std::string sets =
+      "[set.free]\nkind = \"free\"\nbase_case = \"rolling.toml\"\ntheta_deg = [5.0]\nphi0_deg = [5.0, 10.0]\n"
+      "inertia_kg_m2 = 1.0\nduration_s = 2.0\ntime_step_s = 0.02\n";
+  const CampaignPlan plain = load_campaign(dir.write("plain.toml", campaign_text() + sets));
+  const CampaignPlan ranked = load_campaign(dir.write("ranked.toml", campaign_text() + "priority = 1\n" + sets));
+  auto names = [](const CampaignPlan& p) {
+    std::vector<std::string> n;
+    for (std::size_t i : start_order(p)) n.push_back(p.cases[i].name);
+    return n;
+  };
+  // free: 100 steps each (cost 100) > static (50): costliest first; ties keep plan order.
+  EXPECT_EQ(names(plain), (std::vector<std::string>{"free_free_a5_p5", "free_free_a5_p10", "static_sweep_a0_p0",
+                                                    "static_sweep_a0_p30", "static_sweep_a4_p0", "static_sweep_a4_p30"}));
+  EXPECT_EQ(names(ranked), (std::vector<std::string>{"static_sweep_a0_p0", "static_sweep_a0_p30", "static_sweep_a4_p0",
+                                                     "static_sweep_a4_p30", "free_free_a5_p5", "free_free_a5_p10"}));
+}
+
 TEST(CampaignPlan, BadFilesNameTheKey) {
   TempDir dir("campaign_bad");
   dir.write("base.toml", kBase);
