@@ -125,6 +125,33 @@ ReportOutput write_report(const ReportInput& in, const std::filesystem::path& ht
   if (in.cfd_free.empty())
     h << "<p class=note>The store has no free-to-roll records (coupled CFD) yet: the ROM predictions above are not "
          "checked against CFD.</p>\n";
+  if (in.cross_check.contains("comparison") && !in.cross_check["comparison"]["rows"].empty()) {
+    const nlohmann::json& cmp = in.cross_check["comparison"];
+    h << "<h3>Limit cycles: ROM vs the coupled-CFD releases</h3>\n<p>Each alpha's CFD releases are reduced together: the "
+         "growth per cycle against amplitude from their extrema, fitted by a polynomial whose zero is the CFD limit cycle "
+         "(sigma from the fit); the sign at the smallest amplitude says whether the equilibrium decays or grows. The ROM "
+         "cycle is the settled attractor of the ROM released at the same conditions. Tolerances: amplitude "
+      << num(cmp["tolerances"], "amplitude") << ", frequency " << num(cmp["tolerances"], "frequency") << " (relative).</p>\n";
+    h << "<table><tr><th>alpha (deg)</th><th>CFD verdict</th><th>equilibrium</th><th>CFD amplitude (deg)</th><th>&plusmn;</th>"
+         "<th>CFD frequency (Hz)</th><th>ROM amplitude (deg)</th><th>ROM frequency (Hz)</th><th>amplitude error</th>"
+         "<th>frequency error</th></tr>\n";
+    auto flag = [](const nlohmann::json& r, const char* key) {
+      return r.contains(key) ? (r[key].get<bool>() ? " (within)" : " (OUTSIDE)") : "";
+    };
+    for (const auto& r : cmp["rows"])
+      h << "<tr><td>" << num(r, "alpha_deg") << "</td><td class=l>" << str(r, "cfd_verdict") << "</td><td class=l>"
+        << str(r, "cfd_equilibrium") << "</td><td>" << num(r, "cfd_amplitude_deg") << "</td><td>"
+        << num(r, "cfd_amplitude_sigma_deg", 2) << "</td><td>" << num(r, "cfd_frequency_hz") << "</td><td>"
+        << num(r, "rom_amplitude_deg") << "</td><td>" << num(r, "rom_frequency_hz") << "</td><td>"
+        << num(r, "amplitude_error", 3) << flag(r, "amplitude_within") << "</td><td>" << num(r, "frequency_error", 3)
+        << flag(r, "frequency_within") << "</td></tr>\n";
+    h << "</table>\n";
+    const nlohmann::json& on = cmp["onset"];
+    h << "<p>Onset: the ROM's Hopf alpha " << num(on, "rom_onset_alpha_deg") << " deg is "
+      << (on["bracketed"].get<bool>() ? "bracketed" : "NOT bracketed")
+      << " by the CFD (every CFD alpha below it decays at small amplitude, every one above grows; CFD alphas below: "
+      << on["cfd_below"].size() << ", above: " << on["cfd_above"].size() << ").</p>\n";
+  }
 
   if (!in.reference_text.empty()) {
     h << "<h3>Reference values (quoted from the source papers, not computed by wingrock)</h3>\n";

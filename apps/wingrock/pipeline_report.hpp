@@ -25,6 +25,7 @@ struct ReportInput {
   std::string title, pipeline_source, resolved_pipeline, store, store_fingerprint, command_line, version;
   std::string campaign_source, campaign_citation, family;
   nlohmann::json uncertainty, hopf_points, predictions, cfd_free;
+  nlohmann::json cross_check;  // {cycles, comparison}: cfd_cross_check.hpp
   std::vector<ReportStage> stages;
   std::string reference_file, reference_text;  // empty = no reference data
   std::vector<ReportFigure> figures;

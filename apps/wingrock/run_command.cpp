@@ -21,6 +21,7 @@
 #include "wingrock/derivatives_command.hpp"
 #include "wingrock/identify_command.hpp"
 #include "wingrock/model_setup.hpp"
+#include "wingrock/cfd_cross_check.hpp"
 #include "wingrock/output_files.hpp"
 #include "wingrock/pipeline_file.hpp"
 #include "wingrock/pipeline_report.hpp"
@@ -361,6 +362,14 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
                            {"amplitude_deg", jnum(s, "amplitude_deg")}, {"frequency_hz", jnum(s, "frequency_hz")},
                            {"attractor", s.value("attractor", std::string("?"))}});
   }
+  // The CFD limit cycles from the releases' growth per cycle, against the ROM's settled attractors.
+  json cross{{"cycles", cfd_limit_cycles(campaign)}};
+  cross["comparison"] = compare_with_rom(cross["cycles"], predictions, jnum(uncertainty, "hopf_alpha_deg"));
+  write_text_atomically(root / "cross_check.json", dump_json(cross));
+  if (p.plots && !cross["cycles"].empty()) {
+    write_text_atomically(root / "cfd_growth.py", kGrowthPlotScript);
+    run_python(root / "cfd_growth.py", {(root / "cross_check.json").string(), (root / "cfd_growth.png").string()}, ctx.err);
+  }
   json hopf_points = json::array();
   for (const auto& sp : bif_summary.value("special_points", json::array()))
     if (sp.value("type", std::string()) == "hopf") hopf_points.push_back(sp);
@@ -380,6 +389,7 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
   in.hopf_points = hopf_points;
   in.predictions = predictions;
   in.cfd_free = cfd;
+  in.cross_check = cross;
   for (const auto& s : stages) in.stages.push_back({s.name, s.cached ? "cached" : "ran", s.fingerprint});
   if (!p.reference.empty()) {
     if (!fs::exists(p.reference)) throw UsageError(p.source + ": key 'reference.file': file '" + p.reference + "' not found");
@@ -398,6 +408,9 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
     in.figures.push_back({"ROM free-to-roll time history, alpha " + format_number(c.first) + " deg, phi0 " +
                               format_number(c.second) + " deg (seed 002 Figs. 10-19 analogue)",
                           pred_dir / prediction_name(c) / "time_history.png"});
+  if (!cross["cycles"].empty())
+    in.figures.push_back({"Coupled-CFD releases: growth per cycle vs amplitude, the CFD limit cycles and the ROM's",
+                          root / "cfd_growth.png"});
   for (double a : p.basins_alpha_deg)
     in.figures.push_back({"Basins of attraction, alpha " + format_number(a) + " deg", pred_dir / ("basins_a" + tag(a)) / "basins.png"});
   const ReportOutput report = write_report(in, root / "report.html");
@@ -418,6 +431,8 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
   summary["hopf_points"] = hopf_points;
   summary["predictions"] = predictions;
   summary["cfd_free_records"] = cfd;
+  summary["cfd_limit_cycles"] = cross["cycles"];
+  summary["cfd_cross_check"] = cross["comparison"];
   json st = json::array();
   for (const auto& s : stages) st.push_back({{"name", s.name}, {"status", s.cached ? "cached" : "ran"}, {"fingerprint", s.fingerprint}});
   summary["stages"] = st;
