@@ -72,7 +72,7 @@ class StepProgressBuffer : public std::streambuf {
     constexpr std::string_view kStep = "solve: step ";
     const auto now = std::chrono::steady_clock::now();
     if (line_.rfind(kStep, 0) == 0 && (!shown_ || now - last_ >= interval_)) {
-      to_ << prefix_ << line_.substr(kStep.size() - 5) << "\n" << std::flush;
+      to_ << (prefix_ + line_.substr(kStep.size() - 5) + "\n") << std::flush;  // one write: ranks share stderr
       last_ = now;
       shown_ = true;
     }
@@ -338,8 +338,8 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
     }
     const bool resume = prepare_case(c, case_dir);
     if (!context.quiet)
-      context.err << "campaign: " << (resume ? "resuming " : "starting ") << c.name
-                  << (mpi.size() > 1 ? " on rank " + std::to_string(mpi.rank()) : std::string()) << "\n";
+      context.err << ("campaign: " + std::string(resume ? "resuming " : "starting ") + c.name +
+                      (mpi.size() > 1 ? " on rank " + std::to_string(mpi.rank()) : std::string()) + "\n");
     const auto case_start = std::chrono::steady_clock::now();
     try {
       std::vector<datasets::Record> records = runner(c, case_dir, resume);
@@ -362,7 +362,7 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
       write_text_atomically(case_dir / "failed.txt", e.what());
       ++failed;
       failures.push_back(c.name + ": " + e.what());
-      if (!context.quiet) context.err << "campaign: case " << c.name << " FAILED: " << e.what() << "\n";
+      if (!context.quiet) context.err << ("campaign: case " + c.name + " FAILED: " + e.what() + "\n");
       continue;
     }
     if (!context.quiet) {
@@ -371,11 +371,13 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
       const int done = count_complete(plan, dir);
       const int left = summary.cases - done;
       const double per_case = ran > 0 ? elapsed / ran : 0.0;
-      context.err << "campaign: " << c.name << " done in " << format_duration(case_s) << "; " << done << "/"
-                  << summary.cases << " complete, " << left << " left"
-                  << (left > 0 && ran > 0 ? ", about " + format_duration(per_case * left / std::max(1, mpi.size())) + " to go"
-                                          : std::string())
-                  << "\n";
+      std::ostringstream line;  // composed first: one write, so the lines of several ranks do not interleave
+      line << "campaign: " << c.name << " done in " << format_duration(case_s) << "; " << done << "/" << summary.cases
+           << " complete, " << left << " left"
+           << (left > 0 && ran > 0 ? ", about " + format_duration(per_case * left / std::max(1, mpi.size())) + " to go"
+                                   : std::string())
+           << "\n";
+      context.err << line.str();
     }
     if (mpi.rank() == 0) write_campaign_store(plan, dir);
   }
