@@ -168,10 +168,15 @@ TEST(Import, ShippedSyntheticCampaign) {
   const RunResult r = run({"import", manifest, "--out", dir / "c.h5", "-q"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summaries = ds::list_records(dir / "c.h5");
-  // 3 alpha x (1 static sweep + 3 frequencies x 3 amplitudes).
-  ASSERT_EQ(summaries.size(), 30u);
-  std::size_t forced = 0;
+  // 3 alpha x (1 static sweep + 3 frequencies x 3 amplitudes), and 4 free-to-roll releases.
+  ASSERT_EQ(summaries.size(), 34u);
+  std::size_t forced = 0, free = 0;
   for (const auto& s : summaries) {
+    if (s.kind == ds::RecordKind::free) {
+      EXPECT_EQ(s.samples, 1601u) << s.name;  // 8 s at 200 samples per second
+      ++free;
+      continue;
+    }
     if (s.kind != ds::RecordKind::forced) {
       EXPECT_EQ(s.samples, 17u) << s.name;  // -40 .. 40 deg every 5 deg
       continue;
@@ -182,6 +187,7 @@ TEST(Import, ShippedSyntheticCampaign) {
     EXPECT_EQ(s.conditions.speed, 25.0);
   }
   EXPECT_EQ(forced, 27u);
+  EXPECT_EQ(free, 4u);
   const ds::Campaign c = ds::read_campaign(dir / "c.h5");
   EXPECT_EQ(c.source, "synthetic");
   // The forced motion in the data is the one the manifest declares: phi = A sin(2 pi f t) to the

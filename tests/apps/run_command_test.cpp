@@ -119,10 +119,11 @@ TEST(RunCommand, SyntheticCampaignEndToEnd) {
   int img_tags = 0;
   for (std::size_t at = html.find("<img"); at != std::string::npos; at = html.find("<img", at + 1)) ++img_tags;
   EXPECT_EQ(img_tags, images);  // every <img> is a PNG data URI
-  const int expected = 5 + 1 + 1;  // static, derivatives, loops, diagram, band; one prediction; one basin map
+  // static, derivatives, loops, diagram, band; one prediction; the store's free releases' growth; one basin map
+  const int expected = 5 + 1 + 1 + 1;
   EXPECT_EQ(images, expected);
   EXPECT_EQ(s["figures_missing"].get<int>(), 0);
-  EXPECT_NE(html.find("no free-to-roll records"), std::string::npos);  // the store has no CFD free records
+  EXPECT_NE(html.find("Limit cycles: ROM vs the coupled-CFD releases"), std::string::npos);
   EXPECT_NE(html.find("not computed by wingrock"), std::string::npos);
   EXPECT_NE(html.find("[bifurcate]"), std::string::npos);  // the resolved pipeline file
 
@@ -142,6 +143,38 @@ TEST(RunCommand, SyntheticCampaignEndToEnd) {
   EXPECT_EQ(status["identify"], "cached");
   EXPECT_EQ(status["bifurcate"], "cached");
   EXPECT_EQ(status["predict"], "ran");
+}
+
+// The cross-check against the store's free-to-roll releases (scripts/synthetic_campaign.py: the generating
+// model released at rest for 8 s, integrated independently in numpy): conditions from the store, the
+// releases' growth per cycle vs amplitude reduced to the limit cycle, against the ROM's settled releases.
+TEST(RunCommand, CrossCheckAgainstTheStoresFreeReleases) {
+  TempDir dir("run_cross");
+  const std::string store = import_store(dir);
+  const std::string pipeline = dir.write(
+      "pipeline.toml", "[input]\nstore = \"" + store + "\"\n[bifurcate]\nfrom = 20.0\nto = 30.0\namplitude_alpha = 30.0\n"
+                       "[predict]\nduration = 60.0\n[report]\ndir = \"out\"\n");
+  const RunResult r = run({"run", pipeline, "--json", dir / "s.json", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = read_json(dir / "s.json");
+  EXPECT_EQ(s["predictions"].size(), 4u);  // one ROM release per store release
+  const nlohmann::json& cycles = s["cfd_limit_cycles"];
+  ASSERT_EQ(cycles.size(), 2u);
+  EXPECT_EQ(cycles[0]["verdict"], "decaying");  // alpha 20, below the generating model's Hopf (26.03 deg)
+  EXPECT_EQ(cycles[1]["verdict"], "limit_cycle");
+  // The generating model's cycle at alpha 30 is 24.4 deg at about 0.90 Hz (its model-file comment, from
+  // `wingrock bifurcate`); the releases, 7 cycles from 5, 15 and 35 deg, give it to 2 %. MEASURED: 24.60 deg
+  // (+- 0.05: the fit's sigma does not hold the quadratic g(a)'s model-form bias) and 0.902 Hz.
+  EXPECT_NEAR(cycles[1]["amplitude_deg"].get<double>(), 24.4, 0.02 * 24.4);
+  EXPECT_NEAR(cycles[1]["frequency_hz"].get<double>(), 0.90, 0.02 * 0.90);
+  const nlohmann::json& rows = s["cfd_cross_check"]["rows"];
+  ASSERT_EQ(rows.size(), 2u);
+  // The identified ROM against the releases: the 15 % / 10 %, and the onset between 20 and 30 deg.
+  EXPECT_TRUE(rows[1]["amplitude_within"].get<bool>()) << rows[1];
+  EXPECT_TRUE(rows[1]["frequency_within"].get<bool>()) << rows[1];
+  EXPECT_LT(rows[1]["amplitude_error"].get<double>(), 0.03);  // MEASURED 0.8 %
+  EXPECT_TRUE(s["cfd_cross_check"]["onset"]["bracketed"].get<bool>());
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "cfd_growth.png"));
 }
 
 // Linearised sigma (central differences, g^T Sigma g) against a Monte-Carlo sample of the covariance.
