@@ -113,6 +113,12 @@ void declare_unsteady_options(OptionTable& t) {
                     "in the file is the background",
                     {}, kComponentGenerators));
   t.declare(optional_option_spec("component.*.motion", T::string, "", "motion node the component moves with (absent: fixed)"));
+  t.declare(optional_option_spec("component.*.overset_resolution_scale", T::number, "",
+                                 "weight of this component in the overset rule \"the finer cell wins\": its cell volumes "
+                                 "count times this (default 1; 0.125 = as if twice as fine per direction), so a near-body "
+                                 "grid keeps the region it resolves although its outer cells are coarser than the "
+                                 "background's",
+                                 greater_than(0)));
   t.declare(optional_option_spec("component.*.level", T::string, "",
                                  "delta_wing, delta_flap, background: coarse, medium, fine (default coarse)"));
   t.declare(optional_option_spec("component.*.wing", T::choice, "",
@@ -443,6 +449,9 @@ void finish_unsteady_case(SolveCase& c) {
   opt.overset.min_donor_quality = o.number("overset.min_donor_quality");
   opt.overset.orphan_rule = o.string("overset.orphan_rule");
   opt.overset.search_candidates = to_int(o.integer("overset.search_candidates"));
+  for (const auto& name : component_names)
+    if (o.has("component." + name + ".overset_resolution_scale"))
+      opt.overset.resolution_scales.push_back({name, o.number("component." + name + ".overset_resolution_scale")});
   if (const std::string p = opt.overset.validate(); !p.empty()) throw UsageError(c.file.string() + ": [overset]: " + p);
   if (!u.overset()) {
     std::vector<std::string> defaults;

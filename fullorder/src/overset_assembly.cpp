@@ -77,6 +77,9 @@ std::string OversetOptions::validate() const {
   if (search_candidates < 1 || search_candidates > 64)
     return "search_candidates = " + std::to_string(search_candidates) + ": must be in [1, 64]";
   if (max_walk_steps < 0) return "max_walk_steps = " + std::to_string(max_walk_steps) + ": must be >= 0";
+  for (const ResolutionScale& r : resolution_scales)
+    if (!(r.scale > 0.0) || !std::isfinite(r.scale))
+      return "resolution scale of component '" + r.component + "' = " + std::to_string(r.scale) + ": must be > 0";
   if (!(containment_tolerance >= 0.0))
     return "containment_tolerance = " + std::to_string(containment_tolerance) + ": must be >= 0";
   return {};
@@ -91,6 +94,7 @@ struct OversetAssembly::Search {
   std::vector<std::array<Vec3, 2>> box;       // per component: reference bounding box of its nodes (padded)
   std::vector<Index> cell_face_offsets, cell_faces;  // CSR over the composite
   std::vector<double> cell_size;                     // cbrt(volume), m
+  std::vector<double> resolution_scale;              // per component: volume factor of step 4
   std::vector<overset::WallSurface> walls;           // per component (empty when it has no wall)
   std::vector<std::uint8_t> allowed;                 // allowed[a * K + b]: b may donate to a
   std::vector<std::uint8_t> forced;                  // per cell: within fringe_layers of an overset patch
@@ -194,6 +198,16 @@ OversetAssembly::OversetAssembly(const CompositeMesh& composite, std::vector<Pat
       if (b == a)
         throw std::invalid_argument("overset options: donor_rules: component '" + name + "' cannot donate to itself");
       s.allowed[a * nk + b] = 1;
+    }
+  }
+
+  // Resolution scales per component (step 4).
+  s.resolution_scale.assign(nk, 1.0);
+  for (const ResolutionScale& r : options_.resolution_scales) {
+    try {
+      s.resolution_scale[composite_.component_index(r.component)] = r.scale;
+    } catch (const MeshError& e) {
+      throw std::invalid_argument(std::string("overset options: resolution scale: ") + e.what());
     }
   }
 
@@ -322,7 +336,8 @@ void OversetAssembly::assemble() {
       const Index d = contain[c * nk + b];
       if (d < 0) continue;
       const auto ds = static_cast<std::size_t>(d);
-      if (!s.forced[ds] && !wall_hole[ds] && volumes[ds] < volumes[c]) {
+      if (!s.forced[ds] && !wall_hole[ds] &&
+          volumes[ds] * s.resolution_scale[b] < volumes[c] * s.resolution_scale[cell_comp[c]]) {
         nonfield[c] = 1;
         break;
       }

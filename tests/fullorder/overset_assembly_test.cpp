@@ -157,6 +157,55 @@ TEST(OversetAssembly, OptionsValidate) {
   }
 }
 
+// "The finer cell wins" with a resolution scale: an inner box coarser than the background (cells 1.44x
+// as large per direction) loses its interior to the background; with the inner component's volumes
+// counted x0.1 (< 1 / 1.44^3) it keeps everything but its forced outer fringe, and no background cell
+// whose centre is inside the inner box beyond that fringe stays a field cell.
+TEST(OversetAssembly, ResolutionScaleLetsACoarserNearBodyGridKeepItsRegion) {
+  const int n = 20;
+  std::vector<ComponentMesh> parts;
+  parts.push_back({"background", box(n, {0, 0, 0}, {1, 1, 1}, BlockCellShape::hexa, "farfield")});
+  parts.push_back({"inner", box(n / 4, {-0.18, -0.18, -0.18}, {0.18, 0.18, 0.18}, BlockCellShape::hexa, "outer")});
+  CompositeMesh composite(std::move(parts));
+  composite.place_component(1, RigidTransform::from_translation({0.52, 0.47, 0.5}) *
+                                   RigidTransform::rotation_about_axis({0, 0, 0}, {1.0, 2.0, 3.0}, 0.5));
+  const std::vector<PatchBoundary> bcs = {{"background:farfield", BoundaryKind::farfield, {}},
+                                          {"inner:outer", BoundaryKind::overset, {}}};
+  auto count = [&](const OversetAssembly& a) {
+    const auto roles = a.roles();
+    const auto comp = composite.cell_components();
+    const auto centres = composite.mesh().cell_centroids();
+    const RigidTransform to_inner = composite.placements()[1].inverse();
+    int inner_field = 0, background_field_inside = 0;
+    for (std::size_t c = 0; c < roles.size(); ++c) {
+      if (roles[c] != CellRole::field) continue;
+      if (comp[c] == 1) ++inner_field;
+      const Vec3 x = to_inner.apply(centres[c]);
+      // inside the inner box beyond its 2-layer forced fringe (inner cells 0.072 wide)
+      if (comp[c] == 0 && std::abs(x[0]) < 0.18 - 2 * 0.072 && std::abs(x[1]) < 0.18 - 2 * 0.072 && std::abs(x[2]) < 0.18 - 2 * 0.072)
+        ++background_field_inside;
+    }
+    return std::pair{inner_field, background_field_inside};
+  };
+  OversetAssembly plain(composite, bcs);
+  plain.assemble();
+  const auto [plain_inner, plain_inside] = count(plain);
+  EXPECT_EQ(plain_inner, 0);  // every inner cell is coarser than the background cell it lies in
+  EXPECT_GT(plain_inside, 0);
+  OversetOptions o;
+  o.resolution_scales = {{"inner", 0.1}};
+  OversetAssembly scaled(composite, bcs, o);
+  scaled.assemble();
+  const auto [scaled_inner, scaled_inside] = count(scaled);
+  EXPECT_EQ(scaled_inner, 1);  // 5^3 cells, all but the centre one within the 2 forced layers
+  EXPECT_EQ(scaled_inside, 0);
+  EXPECT_EQ(scaled.statistics().orphan_cells, 0);
+  o.resolution_scales = {{"inner", 0.0}};
+  EXPECT_NE(o.validate().find("resolution scale of component 'inner'"), std::string::npos) << o.validate();
+  o.resolution_scales = {{"wing", 0.1}};
+  EXPECT_THROW(OversetAssembly(composite, bcs, o), std::invalid_argument);
+}
+
 TEST(OversetAssembly, LinearFieldsExact) {
   for (BlockCellShape shape : {BlockCellShape::hexa, BlockCellShape::tetra}) {
     auto t = two_boxes(24, shape);

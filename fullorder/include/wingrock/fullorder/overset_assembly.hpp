@@ -24,8 +24,8 @@
 //   3. forced receptors: the cells within fringe_layers face layers of a BoundaryKind::overset patch (the
 //      outer boundary of a near-body component) are receptors whatever their size.
 //   4. implicit hole cutting (implicit_hole_cutting, "the finer cell wins"): a cell is covered when its
-//      centre lies in a cell of another component with a smaller volume that is not a forced receptor
-//      nor a hole; covered cells are not field cells.
+//      centre lies in a cell of another component with a smaller volume (each component's volumes times
+//      its resolution scale) that is not a forced receptor nor a hole; covered cells are not field cells.
 //   5. fringe: the non-field cells within fringe_layers face layers of a field cell are receptors, the
 //      other non-field cells holes. A receptor's donor is the smallest containing cell among the allowed
 //      components that is a field cell (or a receptor when allow_receptor_donors). When a receptor's only
@@ -78,6 +78,15 @@ struct DonorRule {
 
 std::vector<std::string> overset_interpolation_names();  // "least_squares", "donor_cell"
 
+// The weight of one component in "the finer cell wins" (step 4): its cell volumes are multiplied by
+// `scale` in the comparison (scale 1/8: as if twice as fine in every direction), so a near-body grid
+// can keep the region it resolves although its outer cells are coarser than the background's — a
+// user-set cell resolution as TIOGA's. The donor choice (smallest containing cell) is unchanged.
+struct ResolutionScale {
+  std::string component;
+  double scale = 1.0;  // > 0
+};
+
 struct OversetOptions {
   int fringe_layers = 2;                        // face layers of receptors around field cells; >= 2
   std::string interpolation = "least_squares";  // overset_interpolation_names()
@@ -90,6 +99,7 @@ struct OversetOptions {
   int max_walk_steps = 500;                     // face walk after the candidates; >= 0
   double containment_tolerance = 1e-9;          // relative to the cell size, for points on a face; >= 0
   std::vector<DonorRule> donor_rules;
+  std::vector<ResolutionScale> resolution_scales;  // components not listed: 1
   std::string validate() const;  // empty when valid; else names the option and the violated constraint
 };
 
