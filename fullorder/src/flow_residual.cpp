@@ -102,18 +102,6 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
   face_area_.resize(static_cast<std::size_t>(nf));
   cache_face_geometry();
   vn_.assign(static_cast<std::size_t>(nf), 0.0);
-  cell_face_offsets_.assign(static_cast<std::size_t>(nc) + 1, 0);
-  for (Index f = 0; f < nf; ++f) {
-    ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_owner(f)) + 1];
-    if (f < ni) ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_neighbour(f)) + 1];
-  }
-  for (std::size_t c = 0; c < static_cast<std::size_t>(nc); ++c) cell_face_offsets_[c + 1] += cell_face_offsets_[c];
-  cell_faces_.resize(static_cast<std::size_t>(cell_face_offsets_.back()));
-  std::vector<Index> fill(cell_face_offsets_.begin(), cell_face_offsets_.end() - 1);
-  for (Index f = 0; f < nf; ++f) {
-    cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_owner(f))]++)] = f;
-    if (f < ni) cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_neighbour(f))]++)] = f;
-  }
   limiter_.k = options.limiter_k;
   limiter_.length = 1.0;
   const double speed = std::sqrt(free_stream[1] * free_stream[1] + free_stream[2] * free_stream[2] +
@@ -403,9 +391,7 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
 #pragma omp parallel for schedule(static)
   for (Index c = 0; c < nc; ++c) {
     FlowVector r{0, 0, 0, 0, 0};
-    for (Index k = cell_face_offsets_[static_cast<std::size_t>(c)]; k < cell_face_offsets_[static_cast<std::size_t>(c) + 1];
-         ++k) {
-      const Index f = cell_faces_[static_cast<std::size_t>(k)];
+    for (const Index f : mesh_.cell_faces(c)) {
       const double sign = mesh_.face_owner(f) == c ? 1.0 : -1.0;
       for (int v = 0; v < kFlowVariables; ++v) r[v] += sign * face_flux_[static_cast<std::size_t>(f)][v];
     }

@@ -169,20 +169,7 @@ void LeastSquaresGradients::compute(const Mesh& mesh, std::span<const FlowVector
 }
 
 void VenkatakrishnanLimiter::set_geometry(const Mesh& mesh) {
-  const Index nf = mesh.num_faces(), ni = mesh.num_interior_faces();
   const auto nc = static_cast<std::size_t>(mesh.num_cells());
-  cell_face_offsets_.assign(nc + 1, 0);
-  for (Index f = 0; f < nf; ++f) {
-    ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_owner(f)) + 1];
-    if (f < ni) ++cell_face_offsets_[static_cast<std::size_t>(mesh.face_neighbour(f)) + 1];
-  }
-  for (std::size_t c = 0; c < nc; ++c) cell_face_offsets_[c + 1] += cell_face_offsets_[c];
-  cell_faces_.resize(static_cast<std::size_t>(cell_face_offsets_.back()));
-  std::vector<Index> fill(cell_face_offsets_.begin(), cell_face_offsets_.end() - 1);
-  for (Index f = 0; f < nf; ++f) {
-    cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_owner(f))]++)] = f;
-    if (f < ni) cell_faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.face_neighbour(f))]++)] = f;
-  }
   eps2_unit_.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) eps2_unit_[c] = std::pow(k * (std::cbrt(mesh.cell_volumes()[c]) / length), 3);
 }
@@ -198,11 +185,10 @@ void VenkatakrishnanLimiter::compute(const Mesh& mesh, std::span<const FlowVecto
 #pragma omp parallel for schedule(static)
   for (Index ci = 0; ci < nc; ++ci) {
     const auto c = static_cast<std::size_t>(ci);
-    const Index begin = cell_face_offsets_[c], end = cell_face_offsets_[c + 1];
+    const auto cell_faces = mesh.cell_faces(ci);
     // The neighbours' range (face neighbours and boundary face states), including the cell itself.
     FlowVector lo = w[c], hi = w[c];
-    for (Index p = begin; p < end; ++p) {
-      const Index f = cell_faces_[static_cast<std::size_t>(p)];
+    for (const Index f : cell_faces) {
       const Index o = mesh.face_owner(f);
       const FlowVector* v = f >= ni ? &boundary_values[static_cast<std::size_t>(f - ni)]
                                     : &w[static_cast<std::size_t>(o == ci ? mesh.face_neighbour(f) : o)];
@@ -212,8 +198,7 @@ void VenkatakrishnanLimiter::compute(const Mesh& mesh, std::span<const FlowVecto
       }
     }
     FlowVector psi_c{1.0, 1.0, 1.0, 1.0, 1.0};
-    for (Index p = begin; p < end; ++p) {
-      const Index f = cell_faces_[static_cast<std::size_t>(p)];
+    for (const Index f : cell_faces) {
       const Vec3 dx = difference(faces[static_cast<std::size_t>(f)], centres[c]);
       for (int v = 0; v < kFlowVariables; ++v) {
         const Vec3& g = gradients[c][v];

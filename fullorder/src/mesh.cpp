@@ -112,6 +112,23 @@ void Mesh::move_nodes(std::vector<Vec3> nodes) {
 // triangles' centroids weighted by their area projected on the face normal (as OpenFOAM's primitiveMesh).
 // Cells: the tetrahedra joining those triangles to the average of the cell's face centroids, so volume and
 // centroid are exact for the triangulated polyhedron, warped faces included.
+void Mesh::build_cell_faces() {
+  const auto nc = static_cast<std::size_t>(num_cells());
+  const Index nf = num_faces();
+  cell_face_offsets_.assign(nc + 1, 0);
+  for (Index f = 0; f < nf; ++f) {
+    ++cell_face_offsets_[static_cast<std::size_t>(face_owner(f)) + 1];
+    if (face_neighbour(f) >= 0) ++cell_face_offsets_[static_cast<std::size_t>(face_neighbour(f)) + 1];
+  }
+  for (std::size_t c = 0; c < nc; ++c) cell_face_offsets_[c + 1] += cell_face_offsets_[c];
+  cell_face_list_.resize(static_cast<std::size_t>(cell_face_offsets_.back()));
+  std::vector<Index> fill(cell_face_offsets_.begin(), cell_face_offsets_.end() - 1);
+  for (Index f = 0; f < nf; ++f) {
+    cell_face_list_[static_cast<std::size_t>(fill[static_cast<std::size_t>(face_owner(f))]++)] = f;
+    if (face_neighbour(f) >= 0) cell_face_list_[static_cast<std::size_t>(fill[static_cast<std::size_t>(face_neighbour(f))]++)] = f;
+  }
+}
+
 void Mesh::compute_geometry() {
   const Index nf = num_faces(), nc = num_cells();
   face_area_.assign(static_cast<std::size_t>(nf), Vec3{0, 0, 0});
@@ -312,6 +329,7 @@ Mesh MeshBuilder::build() && {
     mesh.patches_.push_back({patch_names[p], first, count});
     first += count;
   }
+  mesh.build_cell_faces();
   mesh.compute_geometry();
   return mesh;
 }

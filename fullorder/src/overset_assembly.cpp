@@ -92,7 +92,6 @@ struct OversetAssembly::Search {
   std::vector<ComponentCentroids> centroids;  // per component, views into the reference centroids
   std::vector<std::unique_ptr<Tree>> trees;
   std::vector<std::array<Vec3, 2>> box;       // per component: reference bounding box of its nodes (padded)
-  std::vector<Index> cell_face_offsets, cell_faces;  // CSR over the composite
   std::vector<double> cell_size;                     // cbrt(volume), m
   std::vector<double> resolution_scale;              // per component: volume factor of step 4
   std::vector<overset::WallSurface> walls;           // per component (empty when it has no wall)
@@ -132,9 +131,7 @@ struct OversetAssembly::Search {
     Index worst_face = -1;
     const auto areas = ref.face_area_vectors();
     const auto centres = ref.face_centroids();
-    for (Index k = cell_face_offsets[static_cast<std::size_t>(cell)]; k < cell_face_offsets[static_cast<std::size_t>(cell) + 1];
-         ++k) {
-      const Index f = cell_faces[static_cast<std::size_t>(k)];
+    for (const Index f : ref.cell_faces(cell)) {
       const Vec3& s = areas[static_cast<std::size_t>(f)];
       const double sign = ref.face_owner(f) == cell ? 1.0 : -1.0;
       const double area = std::sqrt(dot(s, s));
@@ -211,21 +208,7 @@ OversetAssembly::OversetAssembly(const CompositeMesh& composite, std::vector<Pat
     }
   }
 
-  // Cell faces (CSR) and sizes.
-  s.cell_face_offsets.assign(nc + 1, 0);
-  for (Index f = 0; f < ref.num_faces(); ++f) {
-    ++s.cell_face_offsets[static_cast<std::size_t>(ref.face_owner(f)) + 1];
-    if (ref.face_neighbour(f) >= 0) ++s.cell_face_offsets[static_cast<std::size_t>(ref.face_neighbour(f)) + 1];
-  }
-  std::partial_sum(s.cell_face_offsets.begin(), s.cell_face_offsets.end(), s.cell_face_offsets.begin());
-  s.cell_faces.resize(static_cast<std::size_t>(s.cell_face_offsets.back()));
-  {
-    std::vector<Index> fill(s.cell_face_offsets.begin(), s.cell_face_offsets.end() - 1);
-    for (Index f = 0; f < ref.num_faces(); ++f) {
-      s.cell_faces[static_cast<std::size_t>(fill[static_cast<std::size_t>(ref.face_owner(f))]++)] = f;
-      if (ref.face_neighbour(f) >= 0) s.cell_faces[static_cast<std::size_t>(fill[static_cast<std::size_t>(ref.face_neighbour(f))]++)] = f;
-    }
-  }
+  // Cell sizes.
   s.cell_size.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) s.cell_size[c] = std::cbrt(ref.cell_volumes()[c]);
 
@@ -279,8 +262,7 @@ OversetAssembly::OversetAssembly(const CompositeMesh& composite, std::vector<Pat
   for (int layer = 1; layer < options_.fringe_layers; ++layer) {
     next.clear();
     for (Index c : front)
-      for (Index k = s.cell_face_offsets[static_cast<std::size_t>(c)]; k < s.cell_face_offsets[static_cast<std::size_t>(c) + 1]; ++k) {
-        const Index f = s.cell_faces[static_cast<std::size_t>(k)];
+      for (const Index f : ref.cell_faces(c)) {
         const Index nb = ref.face_neighbour(f) < 0 ? -1 : (ref.face_owner(f) == c ? ref.face_neighbour(f) : ref.face_owner(f));
         if (nb >= 0 && !s.forced[static_cast<std::size_t>(nb)]) {
           s.forced[static_cast<std::size_t>(nb)] = 1;
@@ -362,9 +344,8 @@ void OversetAssembly::assemble() {
     for (int layer = 0; layer < options_.fringe_layers; ++layer) {
       next.clear();
       for (Index c : front)
-        for (Index k = s.cell_face_offsets[static_cast<std::size_t>(c)]; k < s.cell_face_offsets[static_cast<std::size_t>(c) + 1];
-             ++k) {
-          const Index nb = neighbour(c, s.cell_faces[static_cast<std::size_t>(k)]);
+        for (const Index f : ref.cell_faces(c)) {
+          const Index nb = neighbour(c, f);
           if (nb < 0) continue;
           const auto nbs = static_cast<std::size_t>(nb);
           if (roles[nbs] == CellRole::hole && !wall_hole[nbs]) {
@@ -474,9 +455,8 @@ void OversetAssembly::assemble() {
     const Vec3 p = inverse_apply(place[b], centres[cs]);  // receptor centre in the donor's frame
     points.assign(1, d);
     if (least_squares && !orphan)
-      for (Index k = s.cell_face_offsets[static_cast<std::size_t>(d)]; k < s.cell_face_offsets[static_cast<std::size_t>(d) + 1];
-           ++k) {
-        const Index nb = neighbour(d, s.cell_faces[static_cast<std::size_t>(k)]);
+      for (const Index f : ref.cell_faces(d)) {
+        const Index nb = neighbour(d, f);
         if (nb >= 0 && valid(nb)) points.push_back(nb);
       }
     std::vector<double> w = overset::linear_least_squares_weights(ref.cell_centroids(), points, p);
@@ -528,8 +508,8 @@ void OversetAssembly::assemble() {
       case CellRole::orphan: ++statistics_.orphan_cells; break;
     }
     if (roles[c] != CellRole::field) continue;
-    for (Index k = s.cell_face_offsets[c]; k < s.cell_face_offsets[c + 1]; ++k) {
-      const Index nb = neighbour(static_cast<Index>(c), s.cell_faces[static_cast<std::size_t>(k)]);
+    for (const Index f : ref.cell_faces(static_cast<Index>(c))) {
+      const Index nb = neighbour(static_cast<Index>(c), f);
       if (nb >= 0 && roles[static_cast<std::size_t>(nb)] == CellRole::hole) {
         ++statistics_.fringe_defects;
         break;

@@ -145,7 +145,6 @@ class FlowResidual {
   }
   void cache_face_geometry();  // unit_normal_, face_area_ from the mesh
   double face_eddy_viscosity(Index face) const;  // mu_t on a face (0 when laminar and on walls)  // farfield_outside_ or the free stream
-  std::vector<Index> cell_face_offsets_, cell_faces_;  // CSR: faces of each cell
   // work arrays
   std::vector<FlowVector> w_, boundary_face_, face_flux_, psi_;
   std::vector<FlowGradient> grad_;

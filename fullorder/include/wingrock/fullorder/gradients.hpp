@@ -75,7 +75,6 @@ struct VenkatakrishnanLimiter {
                std::span<const FlowGradient> gradients, std::span<FlowVector> out) const;
 
  private:
-  std::vector<Index> cell_face_offsets_, cell_faces_;
   std::vector<double> eps2_unit_;  // (K h / length)^3 per cell
 };
 

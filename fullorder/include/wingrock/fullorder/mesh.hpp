@@ -54,6 +54,12 @@ class Mesh {
   Index face_neighbour(Index face) const { return face_neighbour_[static_cast<std::size_t>(face)]; }
   std::span<const Index> owners() const { return face_owner_; }
   std::span<const Index> neighbours() const { return face_neighbour_; }
+  // The faces of a cell (interior and boundary), in increasing face index; built once with the mesh.
+  std::span<const Index> cell_faces(Index cell) const {
+    const auto c = static_cast<std::size_t>(cell);
+    return std::span<const Index>(cell_face_list_).subspan(static_cast<std::size_t>(cell_face_offsets_[c]),
+                                                           static_cast<std::size_t>(cell_face_offsets_[c + 1] - cell_face_offsets_[c]));
+  }
 
   const std::vector<BoundaryPatch>& patches() const { return patches_; }
   // Index into patches() by name; throws MeshError listing the names when absent.
@@ -72,6 +78,7 @@ class Mesh {
  private:
   friend class MeshBuilder;
   void compute_geometry();
+  void build_cell_faces();
 
   std::vector<Vec3> nodes_;
   std::vector<CellType> cell_types_;
@@ -80,6 +87,7 @@ class Mesh {
   std::vector<Index> face_node_offsets_{0};
   std::vector<Index> face_node_list_;
   std::vector<Index> face_owner_, face_neighbour_;
+  std::vector<Index> cell_face_offsets_{0}, cell_face_list_;  // CSR of cell_faces()
   Index num_interior_faces_ = 0;
   std::vector<BoundaryPatch> patches_;
 
