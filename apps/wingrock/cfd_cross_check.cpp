@@ -33,8 +33,12 @@ json cfd_limit_cycles(const datasets::Campaign& store) {
   json out = json::array();
   for (const auto& [key, records] : by_alpha) {
     std::vector<wid::GrowthPair> pooled;
-    json pairs = json::array(), names = json::array();
+    json pairs = json::array(), names = json::array(), releases = json::array();
     for (const datasets::Record* r : records) {
+      const auto& t = r->column("t");
+      releases.push_back({{"record", r->name}, {"phi0_deg", std::round(r->column("phi").front() * kDegPerRad * 1e6) / 1e6},
+                          {"duration_s", t.back() - t.front() + (t.size() > 1 ? t[1] - t[0] : 0.0)},
+                          {"compute_seconds", number(r->provenance.compute_seconds)}});
       std::vector<double> phi_deg = r->column("phi");
       for (double& v : phi_deg) v *= kDegPerRad;
       const wid::FreeRollGrowth g = wid::free_roll_growth(r->column("t"), phi_deg, true);
@@ -47,7 +51,7 @@ json cfd_limit_cycles(const datasets::Campaign& store) {
     }
     if (pooled.size() < 2) continue;
     const wid::LimitCycleEstimate e = wid::estimate_limit_cycle(pooled);
-    json row{{"alpha_deg", static_cast<double>(key) * 1e-6}, {"records", names}, {"pairs", pairs},
+    json row{{"alpha_deg", static_cast<double>(key) * 1e-6}, {"records", names}, {"releases", releases}, {"pairs", pairs},
              {"verdict", e.verdict}, {"equilibrium", e.growth_at_min > 0.0 ? "grows" : "decays"},
              {"degree", e.degree}, {"samples", e.samples}, {"growth_residual_rms", e.residual_rms},
              {"amplitude_min_deg", e.amplitude_min}, {"amplitude_max_deg", e.amplitude_max},
@@ -73,7 +77,7 @@ json cfd_limit_cycles(const datasets::Campaign& store) {
 
 json compare_with_rom(const json& cycles, const json& predictions, double onset_alpha_deg, const CrossCheckTolerances& tol) {
   json rows = json::array();
-  json below = json::array(), above = json::array();
+  json below = json::array(), above = json::array(), speed = json::array();
   bool bracketed = std::isfinite(onset_alpha_deg);
   for (const json& c : cycles) {
     const double alpha = get(c, "alpha_deg"), cfd_amp = get(c, "amplitude_deg"), cfd_freq = get(c, "frequency_hz");
@@ -111,10 +115,23 @@ json compare_with_rom(const json& cycles, const json& predictions, double onset_
       if ((alpha < onset_alpha_deg) == grows) bracketed = false;
     }
     rows.push_back(row);
+    // The ROM against each CFD release it replaces: both costs, and their ratio per simulated second.
+    for (const json& rel : c.value("releases", json::array())) {
+      const double cfd_s = get(rel, "compute_seconds"), cfd_T = get(rel, "duration_s");
+      for (const json& p : predictions) {
+        if (std::abs(get(p, "alpha_deg") - alpha) > 1e-6 || std::abs(get(p, "phi0_deg") - get(rel, "phi0_deg")) > 1e-3) continue;
+        const double rom_s = get(p, "integration_s"), rom_T = get(p, "duration_s");
+        speed.push_back({{"record", rel["record"]}, {"alpha_deg", alpha}, {"phi0_deg", rel["phi0_deg"]},
+                         {"cfd_seconds", number(cfd_s)}, {"cfd_duration_s", number(cfd_T)}, {"rom_seconds", number(rom_s)},
+                         {"rom_duration_s", number(rom_T)},
+                         {"ratio_per_simulated_second", number((cfd_s / cfd_T) / (rom_s / rom_T))}});
+        break;
+      }
+    }
   }
   json onset{{"rom_onset_alpha_deg", number(onset_alpha_deg)}, {"cfd_below", below}, {"cfd_above", above},
              {"bracketed", bracketed && !below.empty() && !above.empty()}};
-  return json{{"rows", rows}, {"onset", onset},
+  return json{{"rows", rows}, {"onset", onset}, {"speed", speed},
               {"tolerances", {{"amplitude", tol.amplitude}, {"frequency", tol.frequency}}}};
 }
 

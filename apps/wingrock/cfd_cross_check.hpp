@@ -8,10 +8,12 @@
 // side is the settled attractor of the ROM released at the same conditions (the predict stage's long runs).
 //
 //   cfd_limit_cycles(store)  -> [{alpha_deg, records, pairs: [{record, t_s, amplitude_deg, growth_per_cycle,
-//                                 period_s}], verdict, equilibrium ("decays"/"grows"), amplitude_deg,
+//                                 period_s}], releases: [{record, phi0_deg, duration_s, compute_seconds}], verdict, equilibrium ("decays"/"grows"), amplitude_deg,
 //                                 amplitude_sigma_deg, period_s, period_sigma_s, frequency_hz, degree,
 //                                 amplitude_min_deg, amplitude_max_deg, growth_at_min, growth_at_max}]
-//   compare_with_rom(cycles, predictions, onset_alpha_deg, tolerances) -> {rows: [...], onset: {...}}
+//   compare_with_rom(cycles, predictions, onset_alpha_deg, tolerances) -> {rows: [...], onset: {...},
+//                                 speed: [{record, cfd_seconds, cfd_duration_s, rom_seconds, rom_duration_s,
+//                                          ratio_per_simulated_second}]}
 //
 // Every number is computed from the records; nothing is looked up.
 
@@ -33,7 +35,9 @@ struct CrossCheckTolerances {
 // run summary: alpha_deg, phi0_deg, amplitude_deg, frequency_hz, attractor), the ROM cycle chosen as the
 // limit-cycle prediction closest in amplitude to the CFD cycle; relative errors and pass flags where the
 // CFD shows a cycle. `onset`: the ROM onset alpha (`onset_alpha_deg`, NaN when none) against the CFD:
-// bracketed when every CFD alpha below it decays at small amplitude and every one above grows.
+// bracketed when every CFD alpha below it decays at small amplitude and every one above grows. `speed`:
+// per CFD release with a ROM release at the same alpha and phi0 (its `integration_s`, `duration_s`), the
+// CFD run's compute_seconds against the ROM's, per simulated second.
 nlohmann::json compare_with_rom(const nlohmann::json& cycles, const nlohmann::json& predictions, double onset_alpha_deg,
                                 const CrossCheckTolerances& tolerances = {});
 

@@ -151,6 +151,16 @@ ReportOutput write_report(const ReportInput& in, const std::filesystem::path& ht
       << (on["bracketed"].get<bool>() ? "bracketed" : "NOT bracketed")
       << " by the CFD (every CFD alpha below it decays at small amplitude, every one above grows; CFD alphas below: "
       << on["cfd_below"].size() << ", above: " << on["cfd_above"].size() << ").</p>\n";
+    if (cmp.contains("speed") && !cmp["speed"].empty()) {
+      h << "<h3>Cost: the ROM release against the CFD release it replaces</h3>\n<table><tr><th>CFD record</th>"
+           "<th>CFD wall (s)</th><th>CFD simulated (s)</th><th>ROM integration (s)</th><th>ROM simulated (s)</th>"
+           "<th>ratio per simulated second</th></tr>\n";
+      for (const auto& r : cmp["speed"])
+        h << "<tr><td class=l>" << str(r, "record") << "</td><td>" << num(r, "cfd_seconds") << "</td><td>"
+          << num(r, "cfd_duration_s") << "</td><td>" << num(r, "rom_seconds", 3) << "</td><td>" << num(r, "rom_duration_s")
+          << "</td><td>" << num(r, "ratio_per_simulated_second", 3) << "</td></tr>\n";
+      h << "</table>\n";
+    }
   }
 
   if (!in.reference_text.empty()) {

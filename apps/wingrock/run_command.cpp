@@ -361,6 +361,7 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
     const json s = read_json(pred_dir / prediction_name(c) / "summary.json");
     predictions.push_back({{"name", prediction_name(c)}, {"alpha_deg", c.first}, {"phi0_deg", c.second},
                            {"amplitude_deg", jnum(s, "amplitude_deg")}, {"frequency_hz", jnum(s, "frequency_hz")},
+                           {"integration_s", jnum(s, "integration_s")}, {"duration_s", jnum(s, "duration_s")},
                            {"attractor", s.value("attractor", std::string("?"))}});
   }
   // The CFD limit cycles from the releases' growth per cycle, against the ROM's settled attractors.

@@ -1,6 +1,7 @@
 #include "wingrock/simulate_command.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -97,7 +98,9 @@ int run_simulate(const SimulateSettings& s, const CommandContext& context) {
   dynamics::Vector x0 = system.rest_state(s.phi0_deg * kRadPerDeg, lambda);
   x0[1] = s.p0_deg_s * kRadPerDeg;
   progress.message("integrating " + format_number(s.duration) + " s (" + s.integrator.method + ")");
+  const auto integration_start = std::chrono::steady_clock::now();
   const dynamics::Trajectory trajectory = dynamics::integrate(system, x0, lambda, s.duration, integrator);
+  const double integration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - integration_start).count();
   if (!trajectory.completed)
     throw std::runtime_error("integration stopped before t = " + std::to_string(s.duration) + " s: " + trajectory.message);
   dynamics::AttractorCriteria criteria;
@@ -133,6 +136,7 @@ int run_simulate(const SimulateSettings& s, const CommandContext& context) {
   summary["duration_s"] = s.duration;
   summary["method"] = s.integrator.method;
   summary["peaks"] = trajectory.peak_times.size();
+  summary["integration_s"] = integration_s;  // wall time of the time integration alone (the ROM's cost)
   add_provenance(summary, "simulate", context, model);
   const std::string summary_text = dump_json(summary);
 

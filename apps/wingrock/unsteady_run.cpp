@@ -152,6 +152,9 @@ ds::Record campaign_record(const SolveCase& c, const fo::UnsteadySimulation& sim
   r.provenance.source = "fullorder";
   r.provenance.solver_version = std::string("wingrock ") + WINGROCK_VERSION;
   r.provenance.case_toml = resolved;
+  double seconds = 0.0;
+  for (const auto& row : rows) seconds += row.step_seconds;
+  r.provenance.compute_seconds = seconds;
   return r;
 }
 

@@ -218,6 +218,8 @@ void write_campaign(const std::filesystem::path& path, const Campaign& campaign)
       }
       for (const auto& field : kProvenanceFields)
         file.write_attribute(group, std::string(field.attribute), record.provenance.*field.member);
+      if (!std::isnan(record.provenance.compute_seconds))
+        file.write_attribute(group, "compute_seconds", record.provenance.compute_seconds);
       file.create_group(group + "/columns");
       for (const auto& column : record.columns) {
         const std::string dataset = group + "/columns/" + column.name;
@@ -309,6 +311,8 @@ Campaign read_campaign(const std::filesystem::path& path) {
       record.forced = summary.forced;
       for (const auto& field : kProvenanceFields)
         record.provenance.*field.member = read_optional_string(file, group, std::string(field.attribute));
+      if (file.has_attribute(group, "compute_seconds"))
+        record.provenance.compute_seconds = file.read_double_attribute(group, "compute_seconds");
       for (const auto& column_name : summary.column_names) {
         const std::string dataset = group + "/columns/" + column_name;
         auto array = file.read_doubles(dataset);

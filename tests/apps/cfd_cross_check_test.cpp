@@ -63,6 +63,7 @@ ds::Campaign store() {
     phi.push_back(5.0 * kDeg * std::exp(-z * kOmega * t.back()) * (std::cos(wd * t.back()) + z / std::sqrt(1.0 - z * z) * std::sin(wd * t.back())));
   }
   c.records.push_back(free_record("free_a15_p5", 15.0, t, phi));
+  c.records.back().provenance.compute_seconds = 1800.0;  // 1 s simulated (401 samples of 2.5 ms)
   return c;
 }
 
@@ -94,7 +95,8 @@ TEST(CfdCrossCheck, ComparisonWithTheRomGivesErrorsAndTheOnsetBracket) {
   const json predictions = json::array({
       {{"alpha_deg", 25.0}, {"phi0_deg", 6.0}, {"amplitude_deg", 1.10 * cfd_amp}, {"frequency_hz", 0.95 * cfd_f}, {"attractor", "limit_cycle"}},
       {{"alpha_deg", 25.0}, {"phi0_deg", 32.0}, {"amplitude_deg", 3.0 * cfd_amp}, {"frequency_hz", cfd_f}, {"attractor", "limit_cycle"}},
-      {{"alpha_deg", 15.0}, {"phi0_deg", 5.0}, {"amplitude_deg", 0.0}, {"frequency_hz", nullptr}, {"attractor", "equilibrium"}},
+      {{"alpha_deg", 15.0}, {"phi0_deg", 5.0}, {"amplitude_deg", 0.0}, {"frequency_hz", nullptr}, {"attractor", "equilibrium"},
+       {"integration_s", 0.003}, {"duration_s", 60.0}},
   });
   const json cmp = compare_with_rom(cycles, predictions, 20.0);
   ASSERT_EQ(cmp["rows"].size(), 2u);
@@ -109,6 +111,16 @@ TEST(CfdCrossCheck, ComparisonWithTheRomGivesErrorsAndTheOnsetBracket) {
   // An onset above the growing CFD alpha, or below both, is not bracketed.
   EXPECT_FALSE(compare_with_rom(cycles, predictions, 27.0)["onset"]["bracketed"].get<bool>());
   EXPECT_FALSE(compare_with_rom(cycles, predictions, 10.0)["onset"]["bracketed"].get<bool>());
+  // The cost of the ROM release against the CFD release (only the 15-deg record has compute_seconds):
+  // (1800 s / 1.0025 s) / (0.003 s / 60 s) per simulated second.
+  ASSERT_EQ(cmp["speed"].size(), 3u);  // every release with a ROM release at its condition
+  for (const json& e : cmp["speed"]) {
+    if (e["record"] != "free_a15_p5") {
+      EXPECT_TRUE(e["ratio_per_simulated_second"].is_null()) << e;  // no compute_seconds, no ratio
+      continue;
+    }
+    EXPECT_NEAR(e["ratio_per_simulated_second"].get<double>(), (1800.0 / 1.0025) / (0.003 / 60.0), 1e-6);
+  }
   // A tighter tolerance flags the same ROM.
   const json tight = compare_with_rom(cycles, predictions, 20.0, {0.05, 0.02});
   EXPECT_FALSE(tight["rows"][1]["amplitude_within"].get<bool>());

@@ -100,6 +100,7 @@ Record free_record(const std::string& name) {
   r.provenance.source = "fullorder";
   r.provenance.solver_version = "wingrock 0.1.0";
   r.provenance.case_toml = "[case]\nmesh = \"delta80\"\n";
+  r.provenance.compute_seconds = 1234.5678;
   return r;
 }
 
@@ -183,6 +184,9 @@ TEST(Campaign, RoundTripIsBitExact) {
     EXPECT_EQ(b.provenance.solver_version, a.provenance.solver_version);
     EXPECT_EQ(b.provenance.case_toml, a.provenance.case_toml);
     EXPECT_EQ(b.provenance.original_file, a.provenance.original_file);
+    // compute_seconds: absent stays unknown (NaN), present round-trips bit for bit
+    if (std::isnan(a.provenance.compute_seconds)) EXPECT_TRUE(std::isnan(b.provenance.compute_seconds)) << a.name;
+    else expect_same_bits(a.provenance.compute_seconds, b.provenance.compute_seconds, a.name + " compute_seconds");
     ASSERT_EQ(b.columns.size(), a.columns.size()) << a.name;
     for (std::size_t c = 0; c < a.columns.size(); ++c) {
       EXPECT_EQ(b.columns[c].name, a.columns[c].name);  // column order preserved

@@ -62,6 +62,10 @@ struct Provenance {
   std::string solver_version;  // e.g. "wingrock 0.1.0" when computed
   std::string case_toml;       // resolved case file, when computed
   std::string original_file;   // the imported file (path as given in the manifest), when imported
+  // Wall seconds the producing computation took (for a fullorder unsteady run: its time steps, summed
+  // over resumed parts; a precursor excluded); NaN when not known. Not a result: runs of the same case
+  // differ in it, so store comparisons ignore it.
+  double compute_seconds = kUnknown;
 };
 
 struct Column {
