@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <numeric>
 #include <sstream>
 
@@ -175,17 +176,28 @@ CaseRunner solve_case_runner(const CommandContext& context) {
   };
 }
 
-bool case_complete(const CampaignCase& c, const fs::path& case_dir) {
-  if (!fs::exists(case_dir / "record.h5") || !fs::exists(case_dir / "case.toml")) return false;
-  if (read_text(case_dir / "case.toml") != c.case_toml) return false;
-  if (read_text(case_dir / "settle.toml") != c.settle_toml) return false;  // "" == "" without a precursor
-  try {
-    const datasets::Campaign done = datasets::read_campaign(case_dir / "record.h5");
-    return !done.records.empty();
-  } catch (const std::exception&) {
-    return false;
-  }
+namespace {
+
+// case.toml and settle.toml in the folder are the planned texts ("" == "" without a precursor).
+bool planned_as(const CampaignCase& c, const fs::path& case_dir) {
+  return read_text(case_dir / "case.toml") == c.case_toml && read_text(case_dir / "settle.toml") == c.settle_toml;
 }
+
+// The finished case's records when it is complete under this plan (record.h5 reads back, not empty).
+std::optional<datasets::Campaign> complete_record(const CampaignCase& c, const fs::path& case_dir) {
+  if (!fs::exists(case_dir / "record.h5") || !fs::exists(case_dir / "case.toml") || !planned_as(c, case_dir))
+    return std::nullopt;
+  try {
+    datasets::Campaign done = datasets::read_campaign(case_dir / "record.h5");
+    if (!done.records.empty()) return done;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+bool case_complete(const CampaignCase& c, const fs::path& case_dir) { return complete_record(c, case_dir).has_value(); }
 
 namespace {
 
@@ -193,8 +205,7 @@ namespace {
 bool prepare_case(const CampaignCase& c, const fs::path& case_dir) {
   const fs::path planned = case_dir / "case.toml", settle = case_dir / "settle.toml";
   // A started case (case.toml written last) whose plan changed starts again from nothing.
-  if (fs::exists(planned) && (read_text(planned) != c.case_toml || read_text(settle) != c.settle_toml))
-    fs::remove_all(case_dir);
+  if (fs::exists(planned) && !planned_as(c, case_dir)) fs::remove_all(case_dir);
   fs::create_directories(case_dir);
   fs::remove(case_dir / "record.h5");
   if (!fs::exists(planned)) {
@@ -252,11 +263,10 @@ std::size_t write_campaign_store(const CampaignPlan& plan, const fs::path& dir) 
   // Static points of one set and pitch angle become one phi sweep.
   std::map<std::string, std::vector<datasets::Record>> sweeps;
   for (const CampaignCase& c : plan.cases) {
-    const fs::path record_file = dir / "cases" / c.name / "record.h5";
     // Only cases complete under this plan: a record left by an older plan of the case is not its result.
-    if (!case_complete(c, dir / "cases" / c.name)) continue;
-    datasets::Campaign one = datasets::read_campaign(record_file);
-    for (datasets::Record& r : one.records) {
+    std::optional<datasets::Campaign> one = complete_record(c, dir / "cases" / c.name);
+    if (!one) continue;
+    for (datasets::Record& r : one->records) {
       if (c.kind == "static") {
         char theta[32];
         std::snprintf(theta, sizeof theta, "%.6g", c.theta * 180.0 / 3.14159265358979323846);

@@ -24,6 +24,8 @@ double get(const json& j, const char* key) { return j.contains(key) && j[key].is
 
 }  // namespace
 
+double release_angle_deg(const datasets::Record& r) { return std::round(r.column("phi").front() * kDegPerRad * 1e6) / 1e6; }
+
 json cfd_limit_cycles(const datasets::Campaign& store) {
   // alpha (deg, rounded to 1e-6) -> the pairs of its releases, in store order.
   std::map<long long, std::vector<const datasets::Record*>> by_alpha;
@@ -36,7 +38,7 @@ json cfd_limit_cycles(const datasets::Campaign& store) {
     json pairs = json::array(), names = json::array(), releases = json::array();
     for (const datasets::Record* r : records) {
       const auto& t = r->column("t");
-      releases.push_back({{"record", r->name}, {"phi0_deg", std::round(r->column("phi").front() * kDegPerRad * 1e6) / 1e6},
+      releases.push_back({{"record", r->name}, {"phi0_deg", release_angle_deg(*r)},
                           {"duration_s", t.back() - t.front() + (t.size() > 1 ? t[1] - t[0] : 0.0)},
                           {"compute_seconds", number(r->provenance.compute_seconds)}});
       std::vector<double> phi_deg = r->column("phi");

@@ -23,6 +23,10 @@
 
 namespace wingrock::cli {
 
+// The release angle of a free record: its first phi in deg, rounded to 1e-6 deg (the CSV's printing noise
+// off, so the ROM release at the same condition matches it and has a readable name).
+double release_angle_deg(const datasets::Record& free_record);
+
 // Per alpha (records within 1e-6 deg) of the store's free records with at least one growth pair.
 nlohmann::json cfd_limit_cycles(const datasets::Campaign& store);
 

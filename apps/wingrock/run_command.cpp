@@ -100,8 +100,7 @@ double jnum(const json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : kNaN;
 }
 
-// Amplitude, frequency and attractor of a recorded free-to-roll history from its last third; phi0 (the
-// release) rounded to 1e-6 deg, so the ROM release at the same condition has a readable name.
+// Amplitude, frequency and attractor of a recorded free-to-roll history from its last third.
 json analyse_free_record(const datasets::Record& r) {
   const auto& t = r.column("t");
   const auto& phi = r.column("phi");
@@ -121,7 +120,7 @@ json analyse_free_record(const datasets::Record& r) {
   const double freq = up.size() >= 2 ? (up.size() - 1) / (up.back() - up.front()) : kNaN;
   const std::string attractor = amp < 0.5 ? "equilibrium" : (up.size() >= 3 ? "limit_cycle" : "other");
   return json{{"record", r.name}, {"alpha_deg", r.conditions.alpha * kDegPerRad},
-              {"phi0_deg", std::round(phi.front() * kDegPerRad * 1e6) / 1e6}, {"amplitude_deg", amp},
+              {"phi0_deg", release_angle_deg(r)}, {"amplitude_deg", amp},
               {"frequency_hz", freq}, {"attractor", attractor}};
 }
 

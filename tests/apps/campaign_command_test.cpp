@@ -92,6 +92,15 @@ pid_t spawn(const fs::path& cwd, const std::vector<std::string>& args) {
   return pid;
 }
 
+// Folders `names` under `root`, each with kBase and campaign_text() (the same campaign run two ways).
+void write_campaign_folders(const fs::path& root, std::initializer_list<const char*> names) {
+  for (const char* sub : names) {
+    fs::create_directories(root / sub);
+    std::ofstream(root / sub / "base.toml") << kBase;
+    std::ofstream(root / sub / "c.toml") << campaign_text();
+  }
+}
+
 int wait_exit(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
@@ -321,11 +330,7 @@ TEST(CampaignCommand, RunsSkipsCompleteCasesAndJoinsStaticSweeps) {
 
 TEST(CampaignCommand, KillNineAtAnyMomentThenRerunGivesTheUninterruptedStore) {
   TempDir dir("campaign_kill");
-  for (const char* sub : {"reference", "killed"}) {
-    fs::create_directories(dir.path() / sub);
-    std::ofstream(dir.path() / sub / "base.toml") << kBase;
-    std::ofstream(dir.path() / sub / "c.toml") << campaign_text();
-  }
+  write_campaign_folders(dir.path(), {"reference", "killed"});
   ASSERT_EQ(wait_exit(spawn(dir.path() / "reference", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
   // Kill at growing delays (inside the first case, between cases, late), each time rerunning the rest
   // partially, then finish: the store must equal the reference and read back at every stage.
@@ -343,11 +348,7 @@ TEST(CampaignCommand, KillNineAtAnyMomentThenRerunGivesTheUninterruptedStore) {
 
 TEST(CampaignCommand, SigtermAtAnyMomentStopsCleanlyAndTheRerunGivesTheUninterruptedStore) {
   TempDir dir("campaign_term");
-  for (const char* sub : {"reference", "stopped"}) {
-    fs::create_directories(dir.path() / sub);
-    std::ofstream(dir.path() / sub / "base.toml") << kBase;
-    std::ofstream(dir.path() / sub / "c.toml") << campaign_text();
-  }
+  write_campaign_folders(dir.path(), {"reference", "stopped"});
   ASSERT_EQ(wait_exit(spawn(dir.path() / "reference", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
   // SIGTERM inside a case or between cases: the run stops with exit 1 (or had finished: 0), names the
   // stop, marks no case failed (a stopped case is resumed, not skipped as failed), and the rerun finishes.
@@ -437,11 +438,7 @@ TEST(CampaignCommand, TheStoreHoldsOnlyCasesCompleteUnderThePlan) {
 TEST(CampaignCommand, MpirunWithTwoRanksGivesTheSerialStore) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed (openmpi-bin)";
   TempDir dir("campaign_mpi");
-  for (const char* sub : {"serial", "mpi"}) {
-    fs::create_directories(dir.path() / sub);
-    std::ofstream(dir.path() / sub / "base.toml") << kBase;
-    std::ofstream(dir.path() / sub / "c.toml") << campaign_text();
-  }
+  write_campaign_folders(dir.path(), {"serial", "mpi"});
   ASSERT_EQ(wait_exit(spawn(dir.path() / "serial", {WINGROCK_EXECUTABLE, "--quiet", "campaign", "c.toml"})), 0);
   // Open MPI refuses root without these; --oversubscribe: CI machines may report fewer slots than 2.
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);

@@ -69,6 +69,24 @@ double max_error(const Mesh& mesh, GradientStencil stencil, int& fitted) {
   return error / scale;
 }
 
+// One layer of 6 x 6 hexahedra, and its boundary faces flagged on the i and j sides only (the k sides
+// left to the caller: symmetry planes).
+Mesh one_hexahedral_layer() {
+  BlockMeshSpec spec;
+  spec.ni = spec.nj = 6;
+  spec.nk = 1;
+  return block_mesh(spec);
+}
+
+std::vector<bool> side_flags(const Mesh& mesh) {
+  std::vector<bool> flags;
+  for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
+    const Vec3& n = mesh.face_area_vectors()[static_cast<std::size_t>(f)];
+    flags.push_back(std::abs(n[2]) < 1e-12);
+  }
+  return flags;
+}
+
 TEST(BoundaryFaceGradients, ExactForQuadraticFieldsOnTetrahedra) {
   const Mesh mesh = distorted(BlockCellShape::tetra, 4);
   int fitted = 0;
@@ -97,15 +115,8 @@ TEST(BoundaryFaceGradients, ExactForQuadraticFieldsOnHexahedraWithTheFaceStencil
 // the owner, three face neighbours and two faces on the same side, 6 points for 9 unknowns, so no face
 // gets an operator and the caller keeps its previous face gradient.
 TEST(BoundaryFaceGradients, TooFewPointsGiveNoOperator) {
-  BlockMeshSpec spec;
-  spec.ni = spec.nj = 6;
-  spec.nk = 1;
-  const Mesh mesh = block_mesh(spec);
-  std::vector<bool> flags;
-  for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
-    const Vec3& n = mesh.face_area_vectors()[static_cast<std::size_t>(f)];
-    flags.push_back(std::abs(n[2]) < 1e-12);  // the i and j sides only
-  }
+  const Mesh mesh = one_hexahedral_layer();
+  const std::vector<bool> flags = side_flags(mesh);
   const BoundaryFaceGradients fit(mesh, LeastSquaresGradients(mesh, GradientStencil::face), flags);
   int fitted = 0;
   for (Index b = 0; b < mesh.num_faces() - mesh.num_interior_faces(); ++b) fitted += fit.has(b) ? 1 : 0;
@@ -172,15 +183,8 @@ TEST(InteriorFaceGradients, ExactForQuadraticFieldsOnPrismsWithTheFaceStencil) {
 // One hexahedral layer with the face stencil: every point of a face's fit lies in the layer's mid-plane,
 // so no face gets an operator and the residual keeps the averaged face gradient (hexahedral MMS unchanged).
 TEST(InteriorFaceGradients, PlanarStencilsGiveNoOperator) {
-  BlockMeshSpec spec;
-  spec.ni = spec.nj = 6;
-  spec.nk = 1;
-  const Mesh mesh = block_mesh(spec);
-  std::vector<bool> flags;
-  for (Index f = mesh.num_interior_faces(); f < mesh.num_faces(); ++f) {
-    const Vec3& n = mesh.face_area_vectors()[static_cast<std::size_t>(f)];
-    flags.push_back(std::abs(n[2]) < 1e-12);
-  }
+  const Mesh mesh = one_hexahedral_layer();
+  const std::vector<bool> flags = side_flags(mesh);
   const InteriorFaceGradients fit(mesh, LeastSquaresGradients(mesh, GradientStencil::face), flags);
   int fitted = 0;
   for (Index f = 0; f < mesh.num_interior_faces(); ++f) fitted += fit.has(f) ? 1 : 0;
