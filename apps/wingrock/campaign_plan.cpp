@@ -255,6 +255,9 @@ CampaignPlan load_campaign(const std::filesystem::path& file, const std::string&
       time.insert_or_assign("inner_iterations", integer_of("settle_inner_iterations"));
       time.insert_or_assign("inner_drop_orders", number_of("settle_drop_orders"));
       set_value(s, "output.checkpoint_interval", std::int64_t{1});
+      // A held wing's record is static (a forced record needs the case's Fourier law, which the
+      // precursor does not have).
+      set_value(s, "output.record_kind", std::string("static"));
       return s;
     };
     auto add = [&](CampaignCase c, toml::table t, const std::string& description, const std::string& list_key,

@@ -340,8 +340,8 @@ CampaignRunSummary run_campaign(const CampaignPlan& plan, const fs::path& dir, c
       ++skipped;
       continue;
     }
-    if (fs::exists(case_dir / "failed.txt") && fs::exists(case_dir / "case.toml") &&
-        read_text(case_dir / "case.toml") == c.case_toml) {
+    // A failure under this plan is not retried by itself; a changed plan (case or precursor) is a new case.
+    if (fs::exists(case_dir / "failed.txt") && fs::exists(case_dir / "case.toml") && planned_as(c, case_dir)) {
       ++failed;
       failures.push_back(c.name + ": " + read_text(case_dir / "failed.txt") + " (earlier run; remove failed.txt to retry)");
       continue;

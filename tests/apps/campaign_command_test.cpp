@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -161,6 +162,8 @@ amplitude_deg = [10.0]
 frequency_Hz = [5.0]
 cycles = 0.5
 steps_per_cycle = 8
+settle_steps = 1          # the precursor (wing held, a static record) must load for a forced set too
+settle_inner_iterations = 5
 
 [set.release]
 kind = "free"
@@ -218,6 +221,7 @@ duration_s = 0.08
   EXPECT_NE(c.settle_toml.find("theta0_deg = 10.0"), std::string::npos) << c.settle_toml;
   EXPECT_NE(c.settle_toml.find("time_step_s = 20.0"), std::string::npos) << c.settle_toml;
   EXPECT_NE(c.settle_toml.find("inner_iterations = 40"), std::string::npos) << c.settle_toml;
+  EXPECT_NE(c.settle_toml.find("record_kind = 'static'"), std::string::npos) << c.settle_toml;
   const RunResult r = run({"--quiet", "campaign", file});
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   const fs::path case_dir = dir.path() / "campaign" / "cases" / c.name;
@@ -396,6 +400,45 @@ TEST(CampaignRunner, ACaseThatFailsAfterASignalStopsTheCampaignAndIsNotMarkedFai
   EXPECT_EQ(calls, 1);
   for (const auto& entry : fs::recursive_directory_iterator(dir.path() / "out"))
     EXPECT_NE(entry.path().filename(), "failed.txt") << entry.path();
+}
+
+// A case that failed is skipped by a rerun of the same plan (failed.txt says why) and run again once its
+// plan changes, the precursor (settle.toml) included: a fixed precursor is a new case, not an old failure.
+TEST(CampaignRunner, AFailedCaseIsRetriedWhenItsPlanChanges) {
+  TempDir dir("campaign_failed_retry");
+  dir.write("base.toml", kBase);
+  CampaignPlan plan = load_campaign(dir.write("c.toml", campaign_text()));
+  const std::string victim = plan.cases[0].name;
+  std::map<std::string, int> calls;
+  bool fail = true;
+  std::ostringstream out, err;
+  const CommandContext context{out, err, true, "test"};
+  const CaseRunner solve = solve_case_runner(context);
+  const CaseRunner runner = [&](const CampaignCase& c, const fs::path& case_dir, bool resume) {
+    ++calls[c.name];
+    if (c.name == victim && fail) throw std::runtime_error("bad precursor");
+    CampaignCase without_precursor = c;  // the test's "precursor" is only a changed text: not run
+    without_precursor.settle_toml.clear();
+    return solve(without_precursor, case_dir, resume);
+  };
+  auto run_once = [&] {
+    try {
+      MpiSession serial;  // one per run: its case counter starts at 0
+      return run_campaign(plan, dir.path() / "out", runner, serial, context).failed;
+    } catch (const std::exception&) {
+      return -1;  // the campaign reports its failures by throwing
+    }
+  };
+  run_once();
+  ASSERT_EQ(calls[victim], 1);
+  ASSERT_TRUE(fs::exists(dir.path() / "out" / "cases" / victim / "failed.txt"));
+  fail = false;
+  run_once();
+  EXPECT_EQ(calls[victim], 1) << "the same plan: the failure stands";
+  plan.cases[0].settle_toml = "# a corrected precursor\n";
+  run_once();
+  EXPECT_EQ(calls[victim], 2) << "a changed precursor: the case runs again";
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "cases" / victim / "failed.txt"));
 }
 
 TEST(CampaignCommand, ASecondProcessOnTheSameFolderIsRefused) {
