@@ -12,7 +12,9 @@
 // Debug switches (environment): WINGROCK_VERBOSE (progress every 10 iterations), WINGROCK_SA_CFL_MAX,
 // WINGROCK_SA_GMRES (vectors), WINGROCK_SA_GMRES_TOL, WINGROCK_SA_KRYLOV, WINGROCK_SA_CFL_GROWTH,
 // WINGROCK_SA_TCFL (turbulence CFL factor), WINGROCK_SA_LAMINAR (no eddy viscosity), WINGROCK_SA_CF_HISTORY
-// (Cf(0.97) after every iteration, appended to that file).
+// (Cf(0.97) after every iteration, appended to that file), WINGROCK_SA_SEQUENCE=N (grid sequencing: every
+// level but the last of WINGROCK_SA_LEVELS runs at most N iterations and starts the next one through
+// locate_donor_cells; the CPU time in the history counts from the first level).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,12 +22,14 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "wingrock/fullorder/pseudo_time_solver.hpp"
+#include "wingrock/fullorder/solution_transfer.hpp"
 #include "wingrock/fullorder/tmr_flat_plate_mesh.hpp"
 #include "wingrock/fullorder/turbulence_model.hpp"
 #include "wingrock/fullorder/viscous_flux.hpp"
@@ -45,13 +49,20 @@ struct FlatPlateRun {
   double cd = 0.0;     // friction drag of the plate (one side) / (q_inf * 2 m * span)
   double min_nu_tilde = 0.0;
   std::vector<std::pair<double, double>> cf;  // (x, Cf) per plate face
+  // The final state, for grid sequencing (the next level starts from it).
+  std::shared_ptr<const Mesh> mesh;
+  std::vector<FlowVector> u;
+  std::vector<double> nu_tilde;
+  double cpu_seconds = 0.0;  // process CPU time, this level and the levels before it
 };
 
-FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_name, int max_iterations = 2000) {
+FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_name, int max_iterations = 2000,
+                            const FlatPlateRun* start = nullptr) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines appear while the study runs
   TmrFlatPlateSpec spec;
   spec.level = level;
-  const Mesh mesh = tmr_flat_plate_mesh(spec);
+  const auto mesh_ptr = std::make_shared<const Mesh>(tmr_flat_plate_mesh(spec));
+  const Mesh& mesh = *mesh_ptr;
   Gas gas;  // Sutherland
   const double temperature = 300.0, mach = 0.2, reynolds = 5.0e6;  // per metre
   const double speed = mach * std::sqrt(gas.gamma * gas.gas_constant * temperature);
@@ -70,12 +81,23 @@ FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_n
   if (const char* k = std::getenv("WINGROCK_SA_TCFL")) turbulence_options.cfl_factor = std::atof(k);
   std::unique_ptr<TurbulenceModel> model = make_turbulence_model(model_name, residual, turbulence_options);
   std::vector<FlowVector> u(static_cast<std::size_t>(mesh.num_cells()), conservative_from_primitive(w_inf, gas.gamma));
+  const std::clock_t cpu0 = std::clock();  // process CPU time, all threads
+  const double cpu_before = start ? start->cpu_seconds : 0.0;
+  if (start) {
+    const CellTransfer transfer = locate_donor_cells(*start->mesh, mesh);
+    EXPECT_EQ(transfer.outside, 0) << level << ": the levels nest";
+    u = transfer_cells<FlowVector>(transfer, start->u);
+    const std::vector<double> nu = transfer_cells<double>(transfer, start->nu_tilde);
+    std::copy(nu.begin(), nu.end(), model->state().begin());
+  }
   PseudoTimeOptions pto;
   pto.cfl_start = 10.0;
   // Measured on 35x25: cfl_max 1e3 converges in 254 iterations, 3e3 in 109; 6e3 and 1e4 stall at ~2 orders
   // (the mean-flow step; also with the SA step at a tenth of the CFL).
   pto.cfl_max = 3e3;
-  pto.gmres_tolerance = 0.1;  // as many iterations as 1e-2 (252 vs 254 at cfl_max 1e3), a third less time
+  // Inexact Newton: 1e-2 and 0.1 take as many iterations (252 vs 254 at cfl_max 1e3 on 35x25); 0.3 takes a
+  // few more (188 vs 175 on 69x49) but reaches Cf(0.97) within 0.1 % in 36 % less CPU time (2.16 vs 3.37 s).
+  pto.gmres_tolerance = 0.3;
   pto.residual_drop_orders = 8.0;
   pto.max_iterations = max_iterations;
   pto.gmres_restart = 40;
@@ -113,12 +135,11 @@ FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_n
     return (1.0 - t) * cf_below + t * cf_above;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const std::clock_t cpu0 = std::clock();  // process CPU time, all threads
   const PseudoTimeResult result = solver.solve(u, [&](const IterationReport& r) {
     if (cf_history.is_open())
       cf_history << level << ',' << r.iteration << ','
                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << ','
-                 << static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC << ',' << current_cf097() << ','
+                 << cpu_before + static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC << ',' << current_cf097() << ','
                  << r.drop_orders << ',' << r.turbulence_drop_orders << std::endl;
     if (verbose && (r.iteration % 10 == 0 || r.rejected))
       std::printf("    %s it %4d  res %.3e  drop %.2f  turb %.2f  cfl %.3g  lin %d/%d %s\n", level.c_str(), r.iteration,
@@ -134,6 +155,10 @@ FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_n
   run.drop = result.drop_orders;
   if (!result.history.empty()) run.turbulence_drop = result.history.back().turbulence_drop_orders;
   run.min_nu_tilde = *std::min_element(model->state().begin(), model->state().end());
+  run.cpu_seconds = cpu_before + static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  run.mesh = mesh_ptr;
+  run.u = u;
+  run.nu_tilde.assign(model->state().begin(), model->state().end());
 
   // Wall shear from the first cell: tau_w = mu_w u_c / d_n (the discretisation's own wall gradient; the
   // first cell is in the viscous sublayer, y+ < 2 on every level).
@@ -203,7 +228,14 @@ TEST(SaFlatPlate, DISABLED_Study) {
   std::stringstream list(levels);
   std::string level;
   std::vector<std::pair<std::string, FlatPlateRun>> runs;
-  while (std::getline(list, level, ',')) runs.emplace_back(level, run_flat_plate(level, "sa", 4000));
+  std::vector<std::string> names;
+  while (std::getline(list, level, ',')) names.push_back(level);
+  const char* sequence = std::getenv("WINGROCK_SA_SEQUENCE");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const bool coarser = sequence && i + 1 < names.size();
+    const FlatPlateRun* start = sequence && i > 0 ? &runs.back().second : nullptr;
+    runs.emplace_back(names[i], run_flat_plate(names[i], "sa", coarser ? std::atoi(sequence) : 4000, start));
+  }
   std::printf("\n| grid | Cf(x = 0.97) | vs TMR 0.002706 | CD (plate) | iterations | wall time (s) | drops (flow / SA) |\n"
               "|---|---|---|---|---|---|---|\n");
   for (const auto& [name, r] : runs)
@@ -215,7 +247,8 @@ TEST(SaFlatPlate, DISABLED_Study) {
     for (const auto& [name, r] : runs)
       for (const auto& [x, cf] : r.cf) csv << name << ',' << x << ',' << cf << '\n';
   }
-  for (const auto& [name, r] : runs) EXPECT_TRUE(r.converged) << name << ": " << r.stop_reason;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!sequence || i + 1 == runs.size()) EXPECT_TRUE(runs[i].second.converged) << runs[i].first << ": " << runs[i].second.stop_reason;
 }
 
 }  // namespace

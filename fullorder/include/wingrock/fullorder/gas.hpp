@@ -40,8 +40,8 @@ inline FlowVector primitive_from_conservative(const FlowVector& u, double gamma)
 inline double sound_speed(const FlowVector& w, double gamma) { return std::sqrt(gamma * w[4] / w[0]); }
 
 inline double sutherland_viscosity(const Gas& gas, double temperature) {
-  return gas.mu_ref * std::pow(temperature / gas.t_ref, 1.5) * (gas.t_ref + gas.sutherland) /
-         (temperature + gas.sutherland);
+  const double t = temperature / gas.t_ref;  // t^1.5 as t sqrt(t): pow was 6 % of a RANS iteration
+  return gas.mu_ref * t * std::sqrt(t) * (gas.t_ref + gas.sutherland) / (temperature + gas.sutherland);
 }
 
 // Physical (Euler) flux through a face with unit normal n moving with normal speed vn_grid (ALE):
