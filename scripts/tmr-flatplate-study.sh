@@ -6,7 +6,9 @@
 # plate"), writes the Cf(x) of every level to $out/tmr_flatplate_cf.csv and plots it against the TMR value
 # to docs/verification/figures/tmr_flatplate_sa_cf.png. Threads: OMP_NUM_THREADS (default 1).
 #
-#   scripts/tmr-flatplate-study.sh --compare [level]     level default 137x97
+#   scripts/tmr-flatplate-study.sh --compare [level] [--sequence N]     level default 137x97
+# (--sequence N: wingrock starts on the coarsest TMR level and solves each coarser level for N iterations
+# before it starts the next one from it (grid sequencing); its CPU time counts from the first level.)
 # Time to solution against rhoSimpleFoam, both codes in one run on the same machine load: OpenFOAM
 # (scripts/openfoam-flatplate.sh, serial, its Cf(0.97) every 100 iterations) then wingrock (Cf(0.97)
 # after every iteration, OMP_NUM_THREADS threads, default 2). For each code: the converged Cf(0.97) (its
@@ -19,6 +21,16 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${WINGROCK_BUILD_DIR:-$root/build-sa}
 if [ "${1:-}" = "--compare" ]; then
   level=${2:-137x97}
+  sequence=""
+  [ "${3:-}" = "--sequence" ] && sequence=${4:?--sequence needs the iterations per coarser level}
+  wingrock_levels=$level
+  if [ -n "$sequence" ]; then
+    wingrock_levels=""
+    for l in 35x25 69x49 137x97 273x193 545x385; do
+      wingrock_levels=${wingrock_levels:+$wingrock_levels,}$l
+      [ "$l" = "$level" ] && break
+    done
+  fi
   out=${WINGROCK_STUDY_DIR:-$build/tmr-flatplate}
   mkdir -p "$out"
   [ -f "$build/build.ninja" ] || cmake -G Ninja -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
@@ -42,7 +54,8 @@ with open(out, "w") as f:
 PY
   rm -f "$out/compare_wingrock_raw.csv"
   echo "compare: machine load before wingrock: $(cut -d' ' -f1-3 /proc/loadavg)"
-  OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} WINGROCK_SA_LEVELS="$level" WINGROCK_SA_CF_HISTORY="$out/compare_wingrock_raw.csv" \
+  env OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}" WINGROCK_SA_LEVELS="$wingrock_levels" WINGROCK_SA_CF_HISTORY="$out/compare_wingrock_raw.csv" \
+    ${sequence:+WINGROCK_SA_SEQUENCE=$sequence} \
     "$binary" --gtest_filter='SaFlatPlate.DISABLED_Study' --gtest_also_run_disabled_tests | tee "$out/compare_wingrock.log"
   { echo "iteration,seconds,cpu_seconds,cf097,drop,turbulence_drop"; cut -d, -f2- "$out/compare_wingrock_raw.csv"; } \
     > "$out/compare_wingrock_cf_history.csv"

@@ -189,6 +189,13 @@ OptionTable make_table() {
                 "relative residual of each linear solve", bounds_min_max(0, 1, true, true)));
   t.declare(option_spec("solver.krylov_operator", T::choice, so.krylov_operator, "",
                 "matrix_free (Newton-Krylov) or first_order (defect correction)", {}, {"matrix_free", "first_order"}));
+  t.declare(option_spec("solver.sequencing_levels", T::integer, std::int64_t{0}, "",
+                "grid sequencing (steady runs on generated meshes with levels: tmr_flat_plate, delta_wing, "
+                "background): first solve on this many coarser levels of the same generator, coarsest first, each "
+                "for solver.sequencing_iterations, each level starting from the one before (the containing coarse "
+                "cell's state); 0 = start from the free stream", in_range(0, 4)));
+  t.declare(option_spec("solver.sequencing_iterations", T::integer, std::int64_t{40}, "",
+                "pseudo-time iterations on each coarser level of solver.sequencing_levels", in_range(1, 100000)));
 
   // [boundary.<patch>]
   t.declare(option_spec("boundary.*.kind", T::choice, {}, "",
@@ -267,6 +274,23 @@ std::string tmr_level_of(const SolveCase& c) {
   }
   return name;
 }
+
+// The names of the generator's levels, coarsest first, and the index of the case's own; empty when the
+// mesh has no levels (box, channel, a file, components).
+std::pair<std::vector<std::string>, int> level_ladder(const SolveCase& c) {
+  if (c.generator == "tmr_flat_plate") {
+    const std::vector<std::string> levels = fo::tmr_flat_plate_levels();
+    const auto it = std::find(levels.begin(), levels.end(), tmr_level_of(c));
+    return {levels, static_cast<int>(it - levels.begin())};
+  }
+  if (c.generator == "delta_wing" || c.generator == "background") {
+    const std::vector<std::string> levels{"coarse", "medium", "fine"};
+    return {levels, static_cast<int>(level_of(c))};
+  }
+  return {{}, -1};
+}
+
+int coarser_levels_available(const SolveCase& c) { return level_ladder(c).second; }
 
 fo::DeltaWingSpec delta_spec_of(const SolveCase& c) {
   const std::string& wing = c.options.string("mesh.wing");
@@ -482,6 +506,18 @@ SolveCase finish_case(SolveCase c) {
   c.solver.gmres_tolerance = o.number("solver.gmres_tolerance");
   c.solver.krylov_operator = o.string("solver.krylov_operator");
   if (const auto problem = c.solver.validate(); !problem.empty()) throw UsageError(c.file.string() + ": [solver]: " + problem);
+  c.sequencing_levels = to_int(o.integer("solver.sequencing_levels"));
+  c.sequencing_iterations = to_int(o.integer("solver.sequencing_iterations"));
+  if (c.sequencing_levels > 0) {
+    const int available = coarser_levels_available(c);
+    if (available < 0)
+      fail_key(c, "solver.sequencing_levels", "grid sequencing needs a generated mesh with levels (mesh.generator = "
+                                              "tmr_flat_plate, delta_wing or background), got '" + c.generator + "'");
+    if (c.sequencing_levels > available)
+      fail_key(c, "solver.sequencing_levels", "mesh.level '" + o.string("mesh.level") + "' has " +
+                                              std::to_string(available) + " coarser level(s), asked for " +
+                                              std::to_string(c.sequencing_levels));
+  }
 
   // Reference quantities: given, else the generator's.
   double area = 1.0, span = 1.0, chord = 1.0;
@@ -526,6 +562,8 @@ SolveCase finish_case(SolveCase c) {
   c.write_surface_csv = o.boolean("output.surface_csv");
   c.write_cgns = o.boolean("output.cgns");
   finish_unsteady_case(c);
+  if (c.unsteady.enabled && c.sequencing_levels > 0)
+    fail_key(c, "solver.sequencing_levels", "applies to steady runs only (this case has a [time] table)");
   return c;
 }
 
@@ -633,6 +671,16 @@ fo::Mesh build_case_mesh(SolveCase& c) {
   } catch (const fo::MeshError& e) {
     throw UsageError(c.options.where("mesh.generator") + ": mesh generator '" + c.generator + "': " + e.what());
   }
+}
+
+std::pair<std::string, fo::Mesh> build_coarser_case_mesh(const SolveCase& c, int coarser) {
+  const auto [levels, own] = level_ladder(c);
+  if (own < 0 || coarser < 1 || coarser > own)
+    throw std::invalid_argument("build_coarser_case_mesh: no level " + std::to_string(coarser) + " below the case's");
+  SolveCase level = c;
+  const std::string name = levels[static_cast<std::size_t>(own - coarser)];
+  level.options.set("mesh.level", name, false);
+  return {name, build_case_mesh(level)};
 }
 
 void resolve_boundaries(SolveCase& c, const fo::Mesh& mesh) {

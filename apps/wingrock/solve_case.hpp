@@ -18,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wingrock/fullorder/boundary_conditions.hpp"
@@ -63,6 +64,8 @@ struct SolveCase {
   fullorder::SpatialOptions spatial;
   int first_order_iterations = 0;  // numerics.first_order_iterations
   fullorder::PseudoTimeOptions solver;
+  int sequencing_levels = 0;       // solver.sequencing_levels (steady only)
+  int sequencing_iterations = 40;  // solver.sequencing_iterations
   fullorder::ForceReference reference;  // alpha, beta of the free stream
   std::vector<fullorder::PatchBoundary> boundaries;  // by mesh patch, after resolve_boundaries()
 
@@ -87,6 +90,9 @@ SolveCase load_solve_case_text(const std::string& text, const std::string& sourc
 // Builds the mesh the [mesh] section describes. Throws UsageError naming the case file and key for a bad
 // generator setting, and the mesh file and cell for a corrupt or inverted CGNS mesh.
 fullorder::Mesh build_case_mesh(SolveCase& c);
+// The case's generated mesh `coarser` levels below its own (grid sequencing, solver.sequencing_levels),
+// with the level's name ("69x49", "coarse", ...). Throws std::invalid_argument when there is no such level.
+std::pair<std::string, fullorder::Mesh> build_coarser_case_mesh(const SolveCase& c, int coarser);
 
 // One boundary condition per mesh patch: [boundary.<patch>] tables, else the generator's default for that
 // patch; records the defaults in c.options (so the resolved case names every patch's condition). Throws

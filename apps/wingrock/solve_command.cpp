@@ -16,6 +16,7 @@
 #include "wingrock/fullorder/checkpoint.hpp"
 #include "wingrock/fullorder/cgns_io.hpp"
 #include "wingrock/fullorder/forces.hpp"
+#include "wingrock/fullorder/solution_transfer.hpp"
 #include "wingrock/fullorder/surface_data.hpp"
 #include "wingrock/fullorder/turbulence_model.hpp"
 #include "wingrock/model_setup.hpp"
@@ -220,7 +221,8 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
     if (c.turbulent) stage.turbulence = fo::make_turbulence_model(c.turbulence_model, *stage.flow, c.turbulence);
     return stage;
   };
-  const int first_order_end = c.spatial.order > 1 ? c.first_order_iterations : 0;
+  // With grid sequencing the first-order start belongs to the coarsest level (below), not to this one.
+  const int first_order_end = c.spatial.order > 1 && c.sequencing_levels == 0 ? c.first_order_iterations : 0;
   Stage final_stage = make_stage(c.spatial.order);
   Stage start_stage = first_order_end > 0 ? make_stage(1) : Stage{};
   auto stage_at = [&](int iteration) -> Stage& { return iteration < first_order_end ? start_stage : final_stage; };
@@ -250,6 +252,80 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
     state = checkpoint.solver_state;
     history = read_history(dir / "history.csv", state.iteration);
     say("resuming at iteration " + std::to_string(state.iteration) + " from " + checkpoint_path.string());
+  }
+
+  // Grid sequencing (fresh runs only: a resumed run continues from its own checkpoint): the coarser levels,
+  // coarsest first, each for sequencing_iterations from the one before, then this mesh from the last.
+  json sequencing = json::array();
+  if (!s.resume && c.sequencing_levels > 0) {
+    std::unique_ptr<fo::Mesh> previous_mesh;
+    std::vector<fo::FlowVector> previous_u;
+    std::vector<double> previous_turbulence;
+    auto transfer_to = [&](const fo::Mesh& target, std::vector<fo::FlowVector>& state_u, fo::TurbulenceModel* model) {
+      const fo::CellTransfer transfer = fo::locate_donor_cells(*previous_mesh, target);
+      state_u = fo::transfer_cells<fo::FlowVector>(transfer, previous_u);
+      if (model) {
+        const std::size_t nv = model->variable_names().size();
+        std::vector<double> per_cell(nv * static_cast<std::size_t>(target.num_cells()));
+        for (std::size_t t = 0; t < transfer.donor.size(); ++t)
+          for (std::size_t k = 0; k < nv; ++k)
+            per_cell[t * nv + k] = previous_turbulence[static_cast<std::size_t>(transfer.donor[t]) * nv + k];
+        std::copy(per_cell.begin(), per_cell.end(), model->state().begin());
+      }
+      return transfer.outside;
+    };
+    for (int level = c.sequencing_levels; level >= 1; --level) {
+      const auto level_start = std::chrono::steady_clock::now();
+      auto [name, level_mesh] = build_coarser_case_mesh(c, level);
+      std::vector<fo::FlowVector> lu(static_cast<std::size_t>(level_mesh.num_cells()),
+                                     fo::conservative_from_primitive(c.free_stream.primitive, c.gas.gamma));
+      fo::PseudoTimeState level_state;
+      int outside = 0;
+      int iterations = 0;
+      double level_drop = 0.0;
+      auto run_stage = [&](int order, int until) {
+        fo::SpatialOptions spatial = c.spatial;
+        spatial.order = order;
+        fo::FlowResidual flow(level_mesh, c.gas, c.free_stream.primitive, c.boundaries, spatial);
+        std::unique_ptr<fo::TurbulenceModel> model =
+            c.turbulent ? fo::make_turbulence_model(c.turbulence_model, flow, c.turbulence) : nullptr;
+        if (previous_mesh && iterations == 0) outside = static_cast<int>(transfer_to(level_mesh, lu, model.get()));
+        else if (model && !previous_turbulence.empty() && iterations > 0)
+          std::copy(previous_turbulence.begin(), previous_turbulence.end(), model->state().begin());
+        fo::PseudoTimeOptions options = c.solver;
+        options.max_iterations = until;
+        if (order < c.spatial.order) options.residual_drop_orders = 1e9;  // the first-order stage runs its iterations
+        fo::PseudoTimeSolver solver(flow, options);
+        if (model) solver.set_turbulence(model.get());
+        const fo::PseudoTimeResult r = solver.solve(lu, [&](const fo::IterationReport&) { return !InterruptGuard::requested(); },
+                                                    level_state);
+        level_state = r.state;
+        if (order < c.spatial.order) level_state.cfl = 0.0;  // the second-order stage starts from cfl_start
+        iterations = r.iterations;
+        level_drop = r.drop_orders;
+        previous_turbulence = model ? std::vector<double>(model->state().begin(), model->state().end()) : std::vector<double>{};
+      };
+      {
+        InterruptGuard guard;
+        const bool coarsest = level == c.sequencing_levels;
+        const int first = coarsest && c.spatial.order > 1 ? std::min(c.first_order_iterations, c.sequencing_iterations) : 0;
+        if (first > 0) run_stage(1, first);
+        if (!InterruptGuard::requested()) run_stage(c.spatial.order, c.sequencing_iterations);
+      }
+      if (InterruptGuard::requested())
+        throw UsageError("solve interrupted during grid sequencing on level " + name + " (nothing saved; rerun)");
+      const double seconds = seconds_since(level_start);
+      char line[200];
+      std::snprintf(line, sizeof line, "sequencing: level %s (%d cells): %d iterations, residual dropped %.2f orders, %.1f s",
+                    name.c_str(), static_cast<int>(level_mesh.num_cells()), iterations, level_drop, seconds);
+      say(line);
+      sequencing.push_back({{"level", name}, {"cells", level_mesh.num_cells()}, {"iterations", iterations},
+                            {"residual_drop_orders", level_drop}, {"wall_s", seconds}, {"cells_outside_previous", outside}});
+      previous_mesh = std::make_unique<fo::Mesh>(std::move(level_mesh));
+      previous_u = std::move(lu);
+    }
+    const int outside = static_cast<int>(transfer_to(mesh, u, final_stage.turbulence.get()));
+    if (outside > 0) say(std::to_string(outside) + " cells of this mesh lie outside the coarser level (nearest cell used)");
   }
 
   fs::create_directories(dir);
@@ -388,6 +464,7 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
                              {"Cl", forces.Cl}, {"Cm", forces.Cm}, {"Cn", forces.Cn}};
   summary["surface_csv"] = c.write_surface_csv ? json((dir / "surface.csv").string()) : json(nullptr);
   summary["converged"] = converged;
+  summary["sequencing"] = sequencing;  // per coarser level (solver.sequencing_levels), coarsest first
   summary["stop_reason"] = interrupted ? std::string("interrupted") : result.stop_reason;
   if (c.turbulent) summary["turbulence_residual_drop_orders"] = history.empty() ? 0.0 : history.back().turbulence_drop;
   summary["forces_N"] = {{"mesh_axes", {forces.force[0], forces.force[1], forces.force[2]}},

@@ -39,7 +39,7 @@ const std::vector<std::string> kLaws = {"fixed", "fourier", "polynomial", "const
 // Which component keys each component generator reads.
 const std::map<std::string, std::set<std::string>>& component_generator_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
-      {"delta_wing", {"level", "wing", "wall_spacing_m", "cells_scale", "extent_c", "flaps"}},
+      {"delta_wing", {"level", "wing", "wall_spacing_m", "cells_scale", "outer_spacing_m", "extent_c", "flaps"}},
       {"delta_flap", {"level", "wing", "side"}},
       {"background", {"level", "lower_m", "upper_m", "box_lower_m", "box_upper_m", "box_spacing_m", "stretching"}},
       {"box", {"cells", "lower_m", "upper_m"}},
@@ -138,6 +138,11 @@ void declare_unsteady_options(OptionTable& t) {
   t.declare(optional_option_spec("component.*.cells_scale", T::number, "",
                                  "delta_wing: multiplies every lattice cell count of the level (default 1)",
                                  in_range(0.4, 1.0)));
+  t.declare(optional_option_spec("component.*.outer_spacing_m", T::number, "m",
+                                 "delta_wing: largest cell in the outer blocks at the coarse level (halved per level); "
+                                 "the blocks get the cells it needs (default: none, the level's counts). For an overset "
+                                 "near-body grid, about the background's box spacing",
+                                 greater_than(0)));
   t.declare(optional_option_spec("component.*.extent_c", T::number_array, "",
                           "delta_wing: outer box [upstream, downstream, lateral, vertical] in root chords (default "
                           "[1, 4, 1, 1], seed 002's overset block)",
@@ -550,6 +555,7 @@ fo::Mesh build_component_mesh(const SolveCase& c, const ComponentCase& comp) {
       }
       if (o.has(base + "wall_spacing_m")) spec.wall_spacing = o.number(base + "wall_spacing_m");
       if (o.has(base + "cells_scale")) spec.cells_scale = o.number(base + "cells_scale");
+      if (o.has(base + "outer_spacing_m")) spec.outer_spacing = o.number(base + "outer_spacing_m");
       std::vector<double> e = {1.0, 4.0, 1.0, 1.0};
       if (o.has(base + "extent_c")) {
         e = o.numbers(base + "extent_c");

@@ -73,6 +73,7 @@ std::string DeltaWingSpec::validate() const {
     }
   }
   if (!(wall_spacing > 0.0 && wall_spacing < 0.01 * root_chord)) return "wall_spacing must be in (0, 0.01 root_chord)";
+  if (!(outer_spacing >= 0.0)) return "outer_spacing must be >= 0 (0: no cap)";
   if (!(cells_scale >= 0.4 && cells_scale <= 1.0)) return "cells_scale must be in [0.4, 1]";
   if (!(extent.upstream >= 0.2 && extent.downstream >= 0.2 && extent.lateral >= 0.2 && extent.vertical >= 0.2))
     return "extent.upstream, downstream, lateral and vertical must be >= 0.2 root chords";
@@ -181,8 +182,12 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   const bool cut = s.flaps.enabled && s.flaps.cut_out;
   if (cut) insert_gap(x_wing, hinge - s.flaps.hinge_gap, hinge, s.flaps.hinge_gap_cells * f);
   const double dx_apex = x_wing[1] - x_wing[0], dx_te = x_wing.back() - x_wing[x_wing.size() - 2];
-  const std::vector<double> x_up = detail::geometric_cells(s.extent.upstream * c, count(12), dx_apex);
-  const std::vector<double> x_down = detail::geometric_cells(s.extent.downstream * c, count(14), dx_te);
+  const double cap = s.outer_spacing / f;
+  const auto capped = [&](double length, int n, double first) {
+    return detail::geometric_cells(length, detail::geometric_cells_capped_count(length, n, first, cap), first);
+  };
+  const std::vector<double> x_up = capped(s.extent.upstream * c, count(12), dx_apex);
+  const std::vector<double> x_down = capped(s.extent.downstream * c, count(14), dx_te);
   std::vector<double> xs;
   for (auto it = x_up.rbegin(); it != x_up.rend(); ++it) xs.push_back(-*it);
   xs.pop_back();  // the apex comes with the wing
@@ -207,11 +212,17 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
     insert_gap(eta, eta_notch_in, s.flaps.inner, s.flaps.side_gap_cells * f);
     insert_gap(eta, s.flaps.outer, eta_notch_out, s.flaps.side_gap_cells * f);
   }
-  const int ns = static_cast<int>(eta.size()) - 1, no = count(10);
+  const int ns = static_cast<int>(eta.size()) - 1;
   const double deta_edge = eta[static_cast<std::size_t>(ns)] - eta[static_cast<std::size_t>(ns - 1)];
+  const double y_far = s.extent.lateral * c;
+  // Outboard cells per side: one count for every x station (a lattice), the most any station's cap needs.
+  int no = count(10);
+  for (const double x : xs) {
+    const double se = lattice_semi_span(s, x);
+    no = std::max(no, detail::geometric_cells_capped_count(y_far - se, count(10), deta_edge * std::max(se, 0.1 * b2), cap));
+  }
   const int nj = 2 * (ns + no);
   const int j_root = ns + no;  // lattice index of eta = 0
-  const double y_far = s.extent.lateral * c;
 
   // --- z above the mid-plane surface: near-wing block (to 0.6 semi-spans, where the vortices are) from
   // wall_spacing, then geometric to the far field.
@@ -219,7 +230,7 @@ Mesh delta_wing_mesh(const DeltaWingSpec& s) {
   const double near = std::min(0.6 * b2, 0.5 * s.extent.vertical * c);
   const std::vector<double> z_near = detail::geometric_cells(near, count(12), ds);
   const double dz_last = z_near.back() - z_near[z_near.size() - 2];
-  const std::vector<double> z_far = detail::geometric_cells(s.extent.vertical * c - near, count(6), dz_last);
+  const std::vector<double> z_far = capped(s.extent.vertical * c - near, count(6), dz_last);
   std::vector<double> zeta = z_near;  // distance above the surface at the reference height, 0 .. vertical * c
   for (std::size_t n = 1; n < z_far.size(); ++n) zeta.push_back(near + z_far[n]);
   const int nz = static_cast<int>(zeta.size()) - 1;  // cells above (and below) the wing layer

@@ -42,6 +42,17 @@ std::vector<double> geometric_cells(double length, int n, double first) {
   return x;
 }
 
+int geometric_cells_capped_count(double length, int n, double first, double cap) {
+  if (!(cap > 0.0)) return n;
+  const double limit = std::max(cap, first) * (1.0 + 1e-12);
+  const int most = std::max(n, static_cast<int>(std::ceil(length / std::min(cap, first))) + 1);
+  for (int m = n; m < most; ++m) {
+    const std::vector<double> x = geometric_cells(length, m, first);
+    if (x[x.size() - 1] - x[x.size() - 2] <= limit) return m;
+  }
+  return most;
+}
+
 std::vector<double> distribute(const std::vector<double>& breaks, int n,
                                const std::function<double(double)>& relative_size) {
   constexpr int kSamples = 2000;

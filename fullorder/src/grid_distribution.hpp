@@ -11,6 +11,11 @@ namespace wingrock::fullorder::detail {
 // no ratio in [0.2, 10] fits.
 std::vector<double> geometric_cells(double length, int n, double first);
 
+// The fewest cells, at least n, of geometric_cells(length, ., first) whose last cell is at most
+// max(cap, first) (cap <= 0: n). For near-body grids whose outer cells must not exceed the background's
+// spacing where the grids exchange data.
+int geometric_cells_capped_count(double length, int n, double first, double cap);
+
 // About n cells over [breaks.front(), breaks.back()] with a node on every break point, sized in proportion
 // to relative_size(x) (> 0): each segment gets cells in proportion to the integral of 1 / relative_size over
 // it (at least 2), placed by equidistributing that integral.

@@ -290,6 +290,49 @@ TEST(Solve, RansResumeRestoresTheTurbulenceState) {
   EXPECT_GT(ja["coefficients"]["CD"].get<double>(), 0.0);  // skin friction drags the plate downstream
 }
 
+// Grid sequencing (solver.sequencing_levels = 1): SA on the 69x49 TMR plate started from 40 iterations on
+// 35x25 converges (8 orders) to the same discrete solution as the run from the free stream — CD within
+// 1e-5 relative, the two runs' own convergence error — in fewer iterations on 69x49 (measured 134 vs 188).
+TEST(Solve, GridSequencingReachesTheSameSolutionInFewerIterations) {
+  auto plate = [](int levels) {
+    return "[mesh]\ngenerator = \"tmr_flat_plate\"\nlevel = \"69x49\"\n[flow]\nmach = 0.2\nreynolds = 5e6\ntemperature_K = 300.0\n"
+           "[model]\nequations = \"rans\"\n[numerics]\nlimiter = false\n[solver]\ncfl_start = 10.0\ncfl_max = 3000.0\n"
+           "gmres_tolerance = 0.3\ngmres_restart = 40\ngmres_max_iterations = 40\nmax_iterations = 600\n"
+           "sequencing_levels = " + std::to_string(levels) + "\n[output]\ncgns = false\nsurface_csv = false\n";
+  };
+  TempDir direct("solve_seq_direct"), sequenced("solve_seq");
+  const RunResult a = solve(direct, plate(0), {"--json", direct / "a.json", "-q"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  const RunResult b = solve(sequenced, plate(1), {"--json", sequenced / "b.json", "-q"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = read_json(direct / "a.json");
+  const auto jb = read_json(sequenced / "b.json");
+  ASSERT_TRUE(ja["converged"].get<bool>() && jb["converged"].get<bool>());
+  ASSERT_EQ(jb["sequencing"].size(), 1u);
+  EXPECT_EQ(jb["sequencing"][0]["level"].get<std::string>(), "35x25");
+  EXPECT_EQ(jb["sequencing"][0]["cells"].get<int>(), 816);
+  EXPECT_EQ(jb["sequencing"][0]["iterations"].get<int>(), 40);
+  EXPECT_EQ(jb["sequencing"][0]["cells_outside_previous"].get<int>(), 0);
+  EXPECT_TRUE(ja["sequencing"].empty());
+  const double cd_a = ja["coefficients"]["CD"].get<double>(), cd_b = jb["coefficients"]["CD"].get<double>();
+  EXPECT_NEAR(cd_b, cd_a, 1e-5 * cd_a);
+  EXPECT_LT(jb["iterations"].get<int>(), ja["iterations"].get<int>());
+}
+
+TEST(Solve, GridSequencingErrorsNameTheKey) {
+  TempDir dir("solve_seq_errors");
+  const RunResult coarsest = solve(dir, "[mesh]\ngenerator = \"tmr_flat_plate\"\nlevel = \"35x25\"\n[flow]\nmach = 0.2\n"
+                                        "reynolds = 5e6\n[model]\nequations = \"rans\"\n[solver]\nsequencing_levels = 1\n");
+  EXPECT_EQ(coarsest.code, 2);
+  EXPECT_NE(coarsest.err.find("key 'solver.sequencing_levels': mesh.level '35x25' has 0 coarser level(s), asked for 1"),
+            std::string::npos) << coarsest.err;
+  const RunResult box = solve(dir, "[mesh]\ngenerator = \"channel\"\ncells = [12, 1, 4]\n[flow]\nmach = 0.5\n"
+                                  "[solver]\nsequencing_levels = 1\n");
+  EXPECT_EQ(box.code, 2);
+  EXPECT_NE(box.err.find("key 'solver.sequencing_levels': grid sequencing needs a generated mesh with levels"),
+            std::string::npos) << box.err;
+}
+
 TEST(Solve, DivergenceStopsCleanlyWithTheLastGoodState) {
   // Mach 2.5 over a 30 % bump at CFL 1e6, one rejection allowed: the first update is non-physical, so the
   // run stops (exit 1) and the last good state — the uniform start, rho = p / (R T) in every cell — is saved.

@@ -235,6 +235,35 @@ TEST(DeltaWingMesh, Delta80RoundedCoarseAndOversetExtent) {
   EXPECT_LT(fs, 1e-11);
 }
 
+// outer_spacing caps the outer blocks' cells: the largest step between face-neighbour centroids (the mean
+// of two cell sizes along a lattice line) falls from the level's ~0.5 m to within 5 % of the cap (the
+// outboard lattice lines are not straight in x), and the wing and the extent are unchanged.
+TEST(DeltaWingMesh, OuterSpacingCapsTheOuterCells) {
+  DeltaWingSpec spec = delta80_spec("sharp");
+  spec.cells_scale = 0.75;
+  spec.extent = {0.5, 1.5, 0.7, 0.7};
+  auto largest_step = [](const Mesh& m) {
+    double worst = 0.0;
+    for (Index f = 0; f < m.num_interior_faces(); ++f) {
+      const Vec3& a = m.cell_centroids()[static_cast<std::size_t>(m.face_owner(f))];
+      const Vec3& b = m.cell_centroids()[static_cast<std::size_t>(m.face_neighbour(f))];
+      worst = std::max(worst, std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2])));
+    }
+    return worst;
+  };
+  const Mesh plain = delta_wing_mesh(spec);
+  spec.outer_spacing = 0.1;
+  const Mesh capped = delta_wing_mesh(spec);
+  EXPECT_GT(largest_step(plain), 0.2);
+  EXPECT_LT(largest_step(capped), 0.1 * 1.05);
+  EXPECT_GT(capped.num_cells(), plain.num_cells());
+  const SurfaceMeasures a = measure(plain, {"wing"}), b = measure(capped, {"wing"});
+  EXPECT_NEAR(b.wetted, a.wetted, 1e-12 * a.wetted);
+  EXPECT_LT(free_stream_residual(capped), 1e-11);
+  spec.outer_spacing = -1.0;
+  EXPECT_NE(spec.validate().find("outer_spacing"), std::string::npos);
+}
+
 TEST(DeltaWingMesh, Delta65CroppedWithFlaps) {
   const DeltaWingSpec spec = delta65_spec();
   double seconds = 0.0;

@@ -92,6 +92,7 @@ FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_n
   }
   PseudoTimeOptions pto;
   pto.cfl_start = 10.0;
+  if (const char* k = std::getenv("WINGROCK_SA_CFL_START")) pto.cfl_start = std::atof(k);
   // Measured on 35x25: cfl_max 1e3 converges in 254 iterations, 3e3 in 109; 6e3 and 1e4 stall at ~2 orders
   // (the mean-flow step; also with the SA step at a tenth of the CFL).
   pto.cfl_max = 3e3;

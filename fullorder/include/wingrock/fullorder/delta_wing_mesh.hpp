@@ -103,6 +103,11 @@ struct DeltaWingSpec {
   // Multiplies every lattice cell count of the level (each rounded, at least 2; the one-cell wing layer of
   // the coarse level and the flap gap counts are kept); in [0.4, 1].
   double cells_scale = 1.0;
+  // Largest cell size in the outer blocks (upstream, downstream, outboard and above/below the near-wing
+  // block) at the coarse level (halved per level), m; 0 = no cap (the level's counts). With a cap the
+  // blocks get as many more cells as it needs: an overset near-body grid whose outer cells match the
+  // background's spacing, so the grids exchange data at comparable resolution.
+  double outer_spacing = 0.0;
   OuterExtent extent;
 
   std::string validate() const;  // empty when valid; else names the option and the violated constraint
