@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -164,6 +166,88 @@ namespace {
 
 }  // namespace
 
+namespace {
+
+// Grid sequencing (solver.sequencing_levels): the case on its generator's coarser levels, coarsest first,
+// each for sequencing_iterations and started from the one before (a first-order start, if asked, on the
+// coarsest only), then `u` (and the turbulence state) of `mesh` from the last. Returns one JSON entry per
+// level. Throws UsageError when interrupted (nothing of a sequencing stage is saved).
+json run_grid_sequencing(const SolveCase& c, const fo::Mesh& mesh, std::vector<fo::FlowVector>& u,
+                         fo::TurbulenceModel* turbulence, const std::function<void(const std::string&)>& say) {
+  json sequencing = json::array();
+  std::unique_ptr<fo::Mesh> previous_mesh;
+  std::vector<fo::FlowVector> previous_u;
+  std::vector<double> previous_turbulence;
+  auto transfer_to = [&](const fo::Mesh& target, std::vector<fo::FlowVector>& state_u, fo::TurbulenceModel* model) {
+    const fo::CellTransfer transfer = fo::locate_donor_cells(*previous_mesh, target);
+    state_u = fo::transfer_cells<fo::FlowVector>(transfer, previous_u);
+    if (model) {
+      const std::size_t nv = model->variable_names().size();
+      std::vector<double> per_cell(nv * static_cast<std::size_t>(target.num_cells()));
+      for (std::size_t t = 0; t < transfer.donor.size(); ++t)
+        for (std::size_t k = 0; k < nv; ++k)
+          per_cell[t * nv + k] = previous_turbulence[static_cast<std::size_t>(transfer.donor[t]) * nv + k];
+      std::copy(per_cell.begin(), per_cell.end(), model->state().begin());
+    }
+    return transfer.outside;
+  };
+  for (int level = c.sequencing_levels; level >= 1; --level) {
+    const auto level_start = std::chrono::steady_clock::now();
+    auto [name, level_mesh] = build_coarser_case_mesh(c, level);
+    std::vector<fo::FlowVector> lu(static_cast<std::size_t>(level_mesh.num_cells()),
+                                   fo::conservative_from_primitive(c.free_stream.primitive, c.gas.gamma));
+    fo::PseudoTimeState level_state;
+    int outside = 0;
+    int iterations = 0;
+    double level_drop = 0.0;
+    auto run_stage = [&](int order, int until) {
+      fo::SpatialOptions spatial = c.spatial;
+      spatial.order = order;
+      fo::FlowResidual flow(level_mesh, c.gas, c.free_stream.primitive, c.boundaries, spatial);
+      std::unique_ptr<fo::TurbulenceModel> model =
+          c.turbulent ? fo::make_turbulence_model(c.turbulence_model, flow, c.turbulence) : nullptr;
+      if (previous_mesh && iterations == 0) outside = static_cast<int>(transfer_to(level_mesh, lu, model.get()));
+      else if (model && !previous_turbulence.empty() && iterations > 0)
+        std::copy(previous_turbulence.begin(), previous_turbulence.end(), model->state().begin());
+      fo::PseudoTimeOptions options = c.solver;
+      options.max_iterations = until;
+      if (order < c.spatial.order) options.residual_drop_orders = 1e9;  // the first-order stage runs its iterations
+      fo::PseudoTimeSolver solver(flow, options);
+      if (model) solver.set_turbulence(model.get());
+      const fo::PseudoTimeResult r = solver.solve(lu, [&](const fo::IterationReport&) { return !InterruptGuard::requested(); },
+                                                  level_state);
+      level_state = r.state;
+      if (order < c.spatial.order) level_state.cfl = 0.0;  // the second-order stage starts from cfl_start
+      iterations = r.iterations;
+      level_drop = r.drop_orders;
+      previous_turbulence = model ? std::vector<double>(model->state().begin(), model->state().end()) : std::vector<double>{};
+    };
+    {
+      InterruptGuard guard;
+      const bool coarsest = level == c.sequencing_levels;
+      const int first = coarsest && c.spatial.order > 1 ? std::min(c.first_order_iterations, c.sequencing_iterations) : 0;
+      if (first > 0) run_stage(1, first);
+      if (!InterruptGuard::requested()) run_stage(c.spatial.order, c.sequencing_iterations);
+    }
+    if (InterruptGuard::requested())
+      throw UsageError("solve interrupted during grid sequencing on level " + name + " (nothing saved; rerun)");
+    const double seconds = seconds_since(level_start);
+    char line[200];
+    std::snprintf(line, sizeof line, "sequencing: level %s (%d cells): %d iterations, residual dropped %.2f orders, %.1f s",
+                  name.c_str(), static_cast<int>(level_mesh.num_cells()), iterations, level_drop, seconds);
+    say(line);
+    sequencing.push_back({{"level", name}, {"cells", level_mesh.num_cells()}, {"iterations", iterations},
+                          {"residual_drop_orders", level_drop}, {"wall_s", seconds}, {"cells_outside_previous", outside}});
+    previous_mesh = std::make_unique<fo::Mesh>(std::move(level_mesh));
+    previous_u = std::move(lu);
+  }
+  const int outside = static_cast<int>(transfer_to(mesh, u, turbulence));
+  if (outside > 0) say(std::to_string(outside) + " cells of this mesh lie outside the coarser level (nearest cell used)");
+  return sequencing;
+}
+
+}  // namespace
+
 int run_solve(const SolveSettings& s, const CommandContext& context) {
   if (s.list_options) {
     context.out << case_file_reference();
@@ -254,79 +338,10 @@ int run_solve(const SolveSettings& s, const CommandContext& context) {
     say("resuming at iteration " + std::to_string(state.iteration) + " from " + checkpoint_path.string());
   }
 
-  // Grid sequencing (fresh runs only: a resumed run continues from its own checkpoint): the coarser levels,
-  // coarsest first, each for sequencing_iterations from the one before, then this mesh from the last.
-  json sequencing = json::array();
-  if (!s.resume && c.sequencing_levels > 0) {
-    std::unique_ptr<fo::Mesh> previous_mesh;
-    std::vector<fo::FlowVector> previous_u;
-    std::vector<double> previous_turbulence;
-    auto transfer_to = [&](const fo::Mesh& target, std::vector<fo::FlowVector>& state_u, fo::TurbulenceModel* model) {
-      const fo::CellTransfer transfer = fo::locate_donor_cells(*previous_mesh, target);
-      state_u = fo::transfer_cells<fo::FlowVector>(transfer, previous_u);
-      if (model) {
-        const std::size_t nv = model->variable_names().size();
-        std::vector<double> per_cell(nv * static_cast<std::size_t>(target.num_cells()));
-        for (std::size_t t = 0; t < transfer.donor.size(); ++t)
-          for (std::size_t k = 0; k < nv; ++k)
-            per_cell[t * nv + k] = previous_turbulence[static_cast<std::size_t>(transfer.donor[t]) * nv + k];
-        std::copy(per_cell.begin(), per_cell.end(), model->state().begin());
-      }
-      return transfer.outside;
-    };
-    for (int level = c.sequencing_levels; level >= 1; --level) {
-      const auto level_start = std::chrono::steady_clock::now();
-      auto [name, level_mesh] = build_coarser_case_mesh(c, level);
-      std::vector<fo::FlowVector> lu(static_cast<std::size_t>(level_mesh.num_cells()),
-                                     fo::conservative_from_primitive(c.free_stream.primitive, c.gas.gamma));
-      fo::PseudoTimeState level_state;
-      int outside = 0;
-      int iterations = 0;
-      double level_drop = 0.0;
-      auto run_stage = [&](int order, int until) {
-        fo::SpatialOptions spatial = c.spatial;
-        spatial.order = order;
-        fo::FlowResidual flow(level_mesh, c.gas, c.free_stream.primitive, c.boundaries, spatial);
-        std::unique_ptr<fo::TurbulenceModel> model =
-            c.turbulent ? fo::make_turbulence_model(c.turbulence_model, flow, c.turbulence) : nullptr;
-        if (previous_mesh && iterations == 0) outside = static_cast<int>(transfer_to(level_mesh, lu, model.get()));
-        else if (model && !previous_turbulence.empty() && iterations > 0)
-          std::copy(previous_turbulence.begin(), previous_turbulence.end(), model->state().begin());
-        fo::PseudoTimeOptions options = c.solver;
-        options.max_iterations = until;
-        if (order < c.spatial.order) options.residual_drop_orders = 1e9;  // the first-order stage runs its iterations
-        fo::PseudoTimeSolver solver(flow, options);
-        if (model) solver.set_turbulence(model.get());
-        const fo::PseudoTimeResult r = solver.solve(lu, [&](const fo::IterationReport&) { return !InterruptGuard::requested(); },
-                                                    level_state);
-        level_state = r.state;
-        if (order < c.spatial.order) level_state.cfl = 0.0;  // the second-order stage starts from cfl_start
-        iterations = r.iterations;
-        level_drop = r.drop_orders;
-        previous_turbulence = model ? std::vector<double>(model->state().begin(), model->state().end()) : std::vector<double>{};
-      };
-      {
-        InterruptGuard guard;
-        const bool coarsest = level == c.sequencing_levels;
-        const int first = coarsest && c.spatial.order > 1 ? std::min(c.first_order_iterations, c.sequencing_iterations) : 0;
-        if (first > 0) run_stage(1, first);
-        if (!InterruptGuard::requested()) run_stage(c.spatial.order, c.sequencing_iterations);
-      }
-      if (InterruptGuard::requested())
-        throw UsageError("solve interrupted during grid sequencing on level " + name + " (nothing saved; rerun)");
-      const double seconds = seconds_since(level_start);
-      char line[200];
-      std::snprintf(line, sizeof line, "sequencing: level %s (%d cells): %d iterations, residual dropped %.2f orders, %.1f s",
-                    name.c_str(), static_cast<int>(level_mesh.num_cells()), iterations, level_drop, seconds);
-      say(line);
-      sequencing.push_back({{"level", name}, {"cells", level_mesh.num_cells()}, {"iterations", iterations},
-                            {"residual_drop_orders", level_drop}, {"wall_s", seconds}, {"cells_outside_previous", outside}});
-      previous_mesh = std::make_unique<fo::Mesh>(std::move(level_mesh));
-      previous_u = std::move(lu);
-    }
-    const int outside = static_cast<int>(transfer_to(mesh, u, final_stage.turbulence.get()));
-    if (outside > 0) say(std::to_string(outside) + " cells of this mesh lie outside the coarser level (nearest cell used)");
-  }
+  // Grid sequencing (fresh runs only: a resumed run continues from its own checkpoint).
+  const json sequencing = !s.resume && c.sequencing_levels > 0
+                              ? run_grid_sequencing(c, mesh, u, final_stage.turbulence.get(), say)
+                              : json::array();
 
   fs::create_directories(dir);
   write_text_atomically(dir / "case.toml", "# wingrock solve: the resolved case (every option, defaults included)\n" + resolved);
