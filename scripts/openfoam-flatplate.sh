@@ -3,7 +3,9 @@
 # time-to-solution comparison (docs/verification/fullorder.md, "OpenFOAM rhoSimpleFoam on the TMR flat
 # plate"). M 0.2, Re 5e6 per m, T 300 K, Spalart-Allmaras, second-order (linearUpwind) convection.
 #
-#   scripts/openfoam-flatplate.sh [--build DIR] [--level 137x97] [--case DIR] [--window 5] [--tol 1e-4]
+#   scripts/openfoam-flatplate.sh [--build DIR] [--level 137x97] [--case DIR] [--window 5] [--tol 1e-4] [--sample 100]
+# (--sample N: wallShearStress every N iterations instead of 100; the stopping window stays 500
+# iterations. For a finer Cf history, e.g. the time-to-Cf comparison; the extra output costs CPU time.)
 #
 # Steps: export the grid (build/bin/export_openfoam_mesh, fullorder/tmr_flat_plate_mesh.hpp) into a fresh
 # case made of scripts/openfoam/flatplate/{0,constant,system}; checkMesh; rhoSimpleFoam (serial) with
@@ -22,6 +24,7 @@ level="137x97"
 case_dir=""
 window=5
 tol=1e-4
+sample=100
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -29,6 +32,7 @@ while [ $# -gt 0 ]; do
     --case) case_dir="$2"; shift 2 ;;
     --window) window="$2"; shift 2 ;;
     --tol) tol="$2"; shift 2 ;;
+    --sample) sample="$2"; shift 2 ;;
     *) echo "openfoam-flatplate: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
@@ -54,6 +58,11 @@ mkdir -p "$case_dir"
 cp -r "$here/openfoam/flatplate/0" "$here/openfoam/flatplate/constant" "$here/openfoam/flatplate/system" "$case_dir/"
 "$exporter" "$case_dir" "$level" > "$case_dir/log.export"
 cd "$case_dir"
+if [ "$sample" != 100 ]; then
+  sed -i "s/^\( *writeInterval *\)100;/\1$sample;/" system/controlDict
+  grep -q "writeInterval *$sample;" system/controlDict || { echo "openfoam-flatplate: could not set the sample interval" >&2; exit 1; }
+  window=$(( window * 100 / sample ))
+fi
 checkMesh > log.checkMesh 2>&1 || { echo "openfoam-flatplate: checkMesh failed, see $case_dir/log.checkMesh" >&2; exit 1; }
 # The boundary-layer cells have aspect ratios of 10^4 by design; every other check must pass.
 failed=$(grep -c '^ \*\*\*' log.checkMesh || true)

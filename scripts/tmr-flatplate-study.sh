@@ -10,10 +10,11 @@
 # (--sequence N: wingrock starts on the coarsest TMR level and solves each coarser level for N iterations
 # before it starts the next one from it (grid sequencing); its CPU time counts from the first level.)
 # Time to solution against rhoSimpleFoam, both codes in one run on the same machine load: OpenFOAM
-# (scripts/openfoam-flatplate.sh, serial, its Cf(0.97) every 100 iterations) then wingrock (Cf(0.97)
+# (scripts/openfoam-flatplate.sh, serial: a timing run, and the same run with Cf(0.97) every 10 iterations
+# whose Cf history is used with the timing run's clock) then wingrock (Cf(0.97)
 # after every iteration, OMP_NUM_THREADS threads, default 2). For each code: the converged Cf(0.97) (its
 # last value), and the wall time from which Cf(0.97) stays within 0.1 % of it for the rest of the run
-# (same definition for both; OpenFOAM's is resolved to its 100-iteration samples), as process CPU time
+# (same definition for both; OpenFOAM's resolved to 10 iterations), as process CPU time
 # (all threads; the fair measure on a loaded machine) and wall time. Writes
 # $out/compare_{openfoam,wingrock}_cf_history.csv and prints one line per code.
 set -euo pipefail
@@ -38,6 +39,10 @@ if [ "${1:-}" = "--compare" ]; then
   binary=$(find "$build" -name fullorder_sa_flat_plate_test -type f -perm -u+x | head -n 1)
   echo "compare: machine load before: $(cut -d' ' -f1-3 /proc/loadavg)"
   "$root/scripts/openfoam-flatplate.sh" --build "$build" --level "$level" --case "$out/openfoam-$level" | tee "$out/compare_openfoam.log"
+  # The same run again with Cf(0.97) every 10 iterations (its extra output would distort the timing, so the
+  # CPU time at each iteration stays the first run's): resolves when Cf enters the 0.1 % band.
+  "$root/scripts/openfoam-flatplate.sh" --build "$build" --level "$level" --case "$out/openfoam-$level-sampled" --sample 10 \
+    | tee "$out/compare_openfoam_sampled.log"
   # OpenFOAM's Cf history with the solver's wall clock at each sampled iteration.
   /usr/bin/python3 - "$out/openfoam-$level" "$out/compare_openfoam_cf_history.csv" <<'PY'
 import re, sys
@@ -45,7 +50,8 @@ case, out = sys.argv[1], sys.argv[2]
 log = open(f"{case}/log.rhoSimpleFoam").read()
 times = {int(m.group(1)): (m.group(2), m.group(3))
          for m in re.finditer(r"\nTime = (\d+)\n.*?ExecutionTime = (\S+) s\s+ClockTime = (\S+) s", log, re.S)}
-rows = [l.strip().split(",") for l in open(f"{case}/cf_history.csv").read().split("\n")[1:] if l.strip()]
+# Cf from the sampled run (every 10 iterations), the clock from the timing run.
+rows = [l.strip().split(",") for l in open(f"{case}-sampled/cf_history.csv").read().split("\n")[1:] if l.strip()]
 with open(out, "w") as f:
     f.write("iteration,seconds,cpu_seconds,cf097\n")
     for it, cf in rows:
