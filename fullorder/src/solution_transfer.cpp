@@ -28,7 +28,7 @@ bool contains(const Mesh& mesh, Index cell, const Vec3& x) {
     const double sign = mesh.face_owner(f) == cell ? 1.0 : -1.0;
     const double along = sign * ((x[0] - xf[0]) * s[0] + (x[1] - xf[1]) * s[1] + (x[2] - xf[2]) * s[2]);
     const double size = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-    // Tolerance: a point on a shared face belongs to both cells (relative to the face's size squared).
+    // Tolerance 1e-9 |S| sqrt|S| (a volume, like `along`): a point on a shared face belongs to both cells.
     if (along > 1e-9 * size * std::sqrt(size)) return false;
   }
   return true;
