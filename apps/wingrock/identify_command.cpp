@@ -457,7 +457,12 @@ int run_identify(const IdentifySettings& s, const CommandContext& context) {
     std::vector<std::size_t> used = selection.fit_records();
     const std::vector<std::size_t> held = selection.holdout_records();
     used.insert(used.end(), held.begin(), held.end());
-    rig = id::common_rig(records, used);
+    // Values the fitted records lack (a CFD campaign's forced runs have no inertia) come from the store's
+    // other records of the same rig (its free-to-roll releases).
+    std::vector<std::size_t> others;
+    for (std::size_t i = 0; i < records.size(); ++i)
+      if (std::find(used.begin(), used.end(), i) == used.end()) others.push_back(i);
+    rig = id::common_rig(records, used, others);
   } catch (const id::SelectionError& e) {
     throw UsageError(s.campaign + ": " + e.what());
   }

@@ -237,7 +237,8 @@ RecordSelection select_records(std::span<const datasets::Record> records, const 
   return selection;
 }
 
-rom::RigParameters common_rig(std::span<const datasets::Record> records, std::span<const std::size_t> indices) {
+rom::RigParameters common_rig(std::span<const datasets::Record> records, std::span<const std::size_t> indices,
+                              std::span<const std::size_t> fallback) {
   struct Field {
     const char* name;
     double datasets::RecordConditions::*member;
@@ -251,21 +252,26 @@ rom::RigParameters common_rig(std::span<const datasets::Record> records, std::sp
   rom::RigParameters rig;
   for (const Field& f : fields) {
     const datasets::Record* first = nullptr;
-    for (std::size_t i : indices) {
-      const datasets::Record& r = records[i];
-      const double v = r.conditions.*f.member;
-      if (std::isnan(v)) continue;
-      if (!first) {
-        first = &r;
-        rig.*f.target = v;
-      } else if (!same_relative(v, first->conditions.*f.member)) {
-        throw SelectionError(std::string("the records describe different rigs: ") + f.name + " = " + g(v) +
-                             " in record '" + r.name + "' but " + g(first->conditions.*f.member) + " in record '" +
-                             first->name + "' (fit records of one rig only)");
+    auto scan = [&](std::span<const std::size_t> which) {
+      for (std::size_t i : which) {
+        const datasets::Record& r = records[i];
+        const double v = r.conditions.*f.member;
+        if (std::isnan(v)) continue;
+        if (!first) {
+          first = &r;
+          rig.*f.target = v;
+        } else if (!same_relative(v, first->conditions.*f.member)) {
+          throw SelectionError(std::string("the records describe different rigs: ") + f.name + " = " + g(v) +
+                               " in record '" + r.name + "' but " + g(first->conditions.*f.member) + " in record '" +
+                               first->name + "' (fit records of one rig only)");
+        }
       }
-    }
+    };
+    scan(indices);
+    if (!first) scan(fallback);
     if (!first)
       throw SelectionError(std::string("no selected record gives the rig's ") + f.name +
+                           (fallback.empty() ? std::string() : std::string(", nor any other record of the store")) +
                            " (the model file needs it; set it in the campaign's conditions)");
   }
   return rig;

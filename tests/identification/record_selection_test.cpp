@@ -149,6 +149,15 @@ TEST(RecordSelection, CommonRigAndConflicts) {
     const std::string what = e.what();
     EXPECT_NE(what.find("speed = 25 in record 'f20_2' but 20 in record 's20'"), std::string::npos) << what;
   }
+  records[2].conditions.speed = 20.0;
+  // A value the fitted records lack comes from the other records of the store (their own conflicts
+  // checked too); the fitted records' own value wins over the others'.
+  for (std::size_t i : {0, 1}) records[i].conditions.inertia = datasets::kUnknown;
+  records[3].conditions.inertia = 0.05;
+  EXPECT_EQ(common_rig(records, std::vector<std::size_t>{0, 1}, std::vector<std::size_t>{3}).inertia, 0.05);
+  EXPECT_EQ(common_rig(records, std::vector<std::size_t>{0, 2}, std::vector<std::size_t>{3}).inertia, 0.04);
+  records[1].conditions.inertia = 0.06;
+  EXPECT_THROW(common_rig(records, std::vector<std::size_t>{0}, std::vector<std::size_t>{1, 3}), SelectionError);
   for (auto& r : records) r.conditions.inertia = datasets::kUnknown;
   try {
     common_rig(records, std::vector<std::size_t>{0, 1});

@@ -81,7 +81,10 @@ RecordSelection select_records(std::span<const datasets::Record> records, const 
 // The rig the records describe: inertia, span, area, density and speed from their conditions (friction
 // 0, the default Coulomb rate scale). Records that leave a value NaN are skipped for it; two records
 // that differ (relative difference > 1e-9) are an error naming both, the value and the records; a
-// value that no record gives is an error naming it.
-rom::RigParameters common_rig(std::span<const datasets::Record> records, std::span<const std::size_t> indices);
+// value that no record gives is an error naming it. A value that none of `indices` gives is taken from
+// the `fallback` records (the same rig's other records, e.g. a CFD campaign's free-to-roll releases carry
+// the inertia its forced oscillations do not), with the same consistency check among them.
+rom::RigParameters common_rig(std::span<const datasets::Record> records, std::span<const std::size_t> indices,
+                              std::span<const std::size_t> fallback = {});
 
 }  // namespace wingrock::identification
