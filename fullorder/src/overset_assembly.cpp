@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <nanoflann.hpp>
 
+#include "centroid_tree.hpp"
 #include "overset_geometry.hpp"
 
 namespace wingrock::fullorder {
@@ -26,16 +27,9 @@ std::string where(const Vec3& x) {
   return buffer;
 }
 
-// nanoflann adaptor over the reference centroids of one component (local cell indices).
-struct ComponentCentroids {
-  std::span<const Vec3> points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][d]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, ComponentCentroids>,
-                                                 ComponentCentroids, 3, std::size_t>;
+// kd-trees over the reference centroids of one component (local cell indices).
+using ComponentCentroids = detail::CentroidView;
+using Tree = detail::CentroidTree;
 
 Vec3 inverse_apply(const RigidTransform& t, const Vec3& x) {
   // R^T (x - t), without forming the inverse for every point.

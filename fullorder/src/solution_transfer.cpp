@@ -4,20 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <nanoflann.hpp>
+#include "centroid_tree.hpp"
 
 namespace wingrock::fullorder {
 
 namespace {
-
-struct Centroids {
-  std::span<const Vec3> points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][d]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Centroids>, Centroids, 3, std::size_t>;
 
 bool contains(const Mesh& mesh, Index cell, const Vec3& x) {
   const auto areas = mesh.face_area_vectors();
@@ -39,8 +30,8 @@ bool contains(const Mesh& mesh, Index cell, const Vec3& x) {
 CellTransfer locate_donor_cells(const Mesh& from, const Mesh& to, int candidates) {
   if (from.num_cells() == 0) throw std::invalid_argument("locate_donor_cells: the source mesh has no cells");
   if (candidates < 1) throw std::invalid_argument("locate_donor_cells: candidates must be >= 1");
-  Centroids points{from.cell_centroids()};
-  Tree tree(3, points, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  detail::CentroidView points{from.cell_centroids()};
+  detail::CentroidTree tree(3, points, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
   const auto n = static_cast<std::size_t>(from.num_cells());
   const std::size_t first = std::min<std::size_t>(static_cast<std::size_t>(candidates), n);
