@@ -82,43 +82,81 @@ void BM_ImplicitIteration(benchmark::State& state) {
       static_cast<double>(p.mesh.num_cells()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_SaImplicitIteration(benchmark::State& state) {
-  omp_set_num_threads(static_cast<int>(state.range(0)));
+// The TMR flat plate 137x97 with SA (M = 0.2, Re = 5e6 per metre), its z planes `sides`.
+struct FlatPlate {
+  Mesh mesh;
+  Gas gas;
+  FlowVector w_inf;
+  std::unique_ptr<FlowResidual> residual;
+  std::unique_ptr<TurbulenceModel> model;
+};
+
+FlatPlate make_flat_plate(BoundaryKind sides) {
   TmrFlatPlateSpec spec;
   spec.level = "137x97";
-  const Mesh mesh = tmr_flat_plate_mesh(spec);
-  Gas gas;
-  const double temperature = 300.0, speed = 0.2 * std::sqrt(gas.gamma * gas.gas_constant * temperature);
-  const double rho = 5.0e6 * laminar_viscosity(gas, temperature) / speed;
-  const FlowVector w_inf{rho, speed, 0.0, 0.0, rho * gas.gas_constant * temperature};
+  FlatPlate p{tmr_flat_plate_mesh(spec)};
+  const double temperature = 300.0, speed = 0.2 * std::sqrt(p.gas.gamma * p.gas.gas_constant * temperature);
+  const double rho = 5.0e6 * laminar_viscosity(p.gas, temperature) / speed;
+  p.w_inf = {rho, speed, 0.0, 0.0, rho * p.gas.gas_constant * temperature};
   const std::vector<PatchBoundary> b = {{"inflow", BoundaryKind::farfield},    {"outflow", BoundaryKind::farfield},
                                         {"top", BoundaryKind::farfield},       {"symmetry_ahead", BoundaryKind::symmetry},
-                                        {"plate", BoundaryKind::no_slip_wall}, {"side_minus", BoundaryKind::symmetry},
-                                        {"side_plus", BoundaryKind::symmetry}};
+                                        {"plate", BoundaryKind::no_slip_wall}, {"side_minus", sides},
+                                        {"side_plus", sides}};
   SpatialOptions spatial;
   spatial.model = FlowModel::navier_stokes;
   spatial.limiter = false;
-  FlowResidual residual(mesh, gas, w_inf, b, spatial);
-  std::unique_ptr<TurbulenceModel> model = make_turbulence_model("sa", residual);
+  p.residual = std::make_unique<FlowResidual>(p.mesh, p.gas, p.w_inf, b, spatial);
+  p.model = make_turbulence_model("sa", *p.residual);
+  return p;
+}
+
+// The RANS residual on the flat plate (Navier-Stokes with the SA eddy viscosity, second order, no
+// limiter): the operation the matrix-free Krylov products repeat, so the solver's cost per product.
+// Args: threads, z planes (0 symmetry, 1 empty: the 2-D treatment that skips their fluxes).
+void BM_SaResidual(benchmark::State& state) {
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  FlatPlate p = make_flat_plate(state.range(1) ? BoundaryKind::empty : BoundaryKind::symmetry);
+  // A boundary-layer-like start (u growing from the wall), so gradients and viscous fluxes are not trivial.
+  std::vector<FlowVector> u;
+  for (const Vec3& x : p.mesh.cell_centroids()) {
+    FlowVector w = p.w_inf;
+    w[1] *= std::tanh(x[1] / 0.01);
+    u.push_back(conservative_from_primitive(w, p.gas.gamma));
+  }
+  std::vector<FlowVector> r(u.size());
+  for (auto _ : state) {
+    p.residual->evaluate(u, r);
+    benchmark::DoNotOptimize(r.data());
+  }
+  state.counters["cells"] = p.mesh.num_cells();
+  state.counters["time_per_cell"] = benchmark::Counter(
+      static_cast<double>(p.mesh.num_cells()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// One loosely coupled SA iteration from the free stream (z planes symmetry, as first measured).
+void BM_SaImplicitIteration(benchmark::State& state) {
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  FlatPlate p = make_flat_plate(BoundaryKind::symmetry);
   PseudoTimeOptions options;
   options.max_iterations = 1;
   options.cfl_start = 100.0;
   options.gmres_restart = options.gmres_max_iterations = 40;
-  PseudoTimeSolver solver(residual, options);
-  solver.set_turbulence(model.get());
-  const std::vector<FlowVector> start(static_cast<std::size_t>(mesh.num_cells()), conservative_from_primitive(w_inf, gas.gamma));
+  PseudoTimeSolver solver(*p.residual, options);
+  solver.set_turbulence(p.model.get());
+  const std::vector<FlowVector> start(static_cast<std::size_t>(p.mesh.num_cells()),
+                                      conservative_from_primitive(p.w_inf, p.gas.gamma));
   int linear = 0;
   for (auto _ : state) {
     std::vector<FlowVector> u = start;
-    model->set_free_stream_state();
+    p.model->set_free_stream_state();
     const PseudoTimeResult result = solver.solve(u);
     linear = result.history.empty() ? 0 : result.history.back().linear_iterations;
     benchmark::DoNotOptimize(u.data());
   }
-  state.counters["cells"] = mesh.num_cells();
+  state.counters["cells"] = p.mesh.num_cells();
   state.counters["gmres_iterations"] = linear;
   state.counters["time_per_cell"] = benchmark::Counter(
-      static_cast<double>(mesh.num_cells()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+      static_cast<double>(p.mesh.num_cells()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace
@@ -126,6 +164,7 @@ void BM_SaImplicitIteration(benchmark::State& state) {
 BENCHMARK_CAPTURE(BM_Residual, first_order, 1)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Residual, second_order, 2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ImplicitIteration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SaResidual)->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SaImplicitIteration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 // ==== Partitioned ILU(0) (block Jacobi across METIS parts, ILU(0) inside), 1 vs 2 threads and
 // parts. ====

@@ -41,6 +41,7 @@ fo::OpenFoamPatchType openfoam_type(fo::BoundaryKind kind) {
     case fo::BoundaryKind::slip_wall:
     case fo::BoundaryKind::no_slip_wall: return fo::OpenFoamPatchType::wall;
     case fo::BoundaryKind::symmetry: return fo::OpenFoamPatchType::symmetry;
+    case fo::BoundaryKind::empty: return fo::OpenFoamPatchType::empty;
     default: return fo::OpenFoamPatchType::patch;
   }
 }

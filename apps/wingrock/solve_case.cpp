@@ -199,8 +199,10 @@ OptionTable make_table() {
 
   // [boundary.<patch>]
   t.declare(option_spec("boundary.*.kind", T::choice, {}, "",
-                "condition on the mesh patch <name>; built-in generators give defaults (docs/commands/solve.md)", {},
-                {"farfield", "slip_wall", "no_slip_wall", "symmetry", "overset"}));
+                "condition on the mesh patch <name>; built-in generators give defaults (docs/commands/solve.md); "
+                "empty: the planes of a one-cell-thick 2-D mesh (no flux through them, as OpenFOAM's empty; all "
+                "faces normal to one axis and no free-stream velocity along it)", {},
+                {"farfield", "slip_wall", "no_slip_wall", "symmetry", "overset", "empty"}));
   // the required default is never used for a pattern: its tables are optional
   // [reference]
   t.declare(optional_option_spec("reference.area_m2", T::number, "m^2",
@@ -313,7 +315,8 @@ std::string default_kind(const SolveCase& c, const std::string& patch) {
   }
   if (c.generator == "tmr_flat_plate") {
     if (patch == "plate") return wall;
-    if (patch == "symmetry_ahead" || patch == "side_minus" || patch == "side_plus") return "symmetry";
+    if (patch == "symmetry_ahead") return "symmetry";
+    if (patch == "side_minus" || patch == "side_plus") return "empty";  // one cell thick: 2-D
     return "farfield";
   }
   if (c.generator == "delta_wing") return patch == "farfield" ? "farfield" : wall;
@@ -399,8 +402,8 @@ mach = 0.5
       {"mesh", "Which mesh, and the parameters of its generator. A key that the chosen generator does not read "
                "is an error. Patches and their default conditions: box `xmin` ... `zmax` (farfield); channel "
                "`inlet`, `outlet` (farfield), `lower`, `upper` (walls), `side_minus`, `side_plus` (symmetry); "
-               "tmr_flat_plate `inflow`, `outflow`, `top` (farfield), `symmetry_ahead`, `side_minus`, "
-               "`side_plus` (symmetry), `plate` (wall); delta_wing `wing`, `flap_port`, `flap_starboard` "
+               "tmr_flat_plate `inflow`, `outflow`, `top` (farfield), `symmetry_ahead` (symmetry), `side_minus`, "
+               "`side_plus` (empty: 2-D), `plate` (wall); delta_wing `wing`, `flap_port`, `flap_starboard` "
                "(walls), `farfield`; background `farfield` (or `xmin` ... `zmax`); cgns: none (every patch "
                "needs a [boundary.<patch>] table). Walls are slip_wall for euler, no_slip_wall otherwise."},
       {"flow", "Free-stream conditions."},

@@ -12,13 +12,14 @@ std::string_view to_string(BoundaryKind kind) {
     case BoundaryKind::symmetry: return "symmetry";
     case BoundaryKind::prescribed: return "prescribed";
     case BoundaryKind::overset: return "overset";
+    case BoundaryKind::empty: return "empty";
   }
   return "?";
 }
 
 std::optional<BoundaryKind> parse_boundary_kind(std::string_view name) {
   for (BoundaryKind k : {BoundaryKind::farfield, BoundaryKind::slip_wall, BoundaryKind::no_slip_wall,
-                         BoundaryKind::symmetry, BoundaryKind::prescribed, BoundaryKind::overset})
+                         BoundaryKind::symmetry, BoundaryKind::prescribed, BoundaryKind::overset, BoundaryKind::empty})
     if (to_string(k) == name) return k;
   return std::nullopt;
 }

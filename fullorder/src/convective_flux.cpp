@@ -27,14 +27,17 @@ double harten(double lambda, double delta) {
 FlowVector roe_flux(const FlowVector& wl, const FlowVector& wr, const Vec3& n, double vn_grid, double gamma,
                     const ConvectiveFluxOptions& options) {
   const FlowVector fl = euler_flux(wl, n, vn_grid, gamma), fr = euler_flux(wr, n, vn_grid, gamma);
+  // Reciprocals once (this flux is the residual's most expensive kernel).
   const double sl = std::sqrt(wl[0]), sr = std::sqrt(wr[0]), inv = 1.0 / (sl + sr);
-  const double hl = gamma / (gamma - 1.0) * wl[4] / wl[0] + 0.5 * (wl[1] * wl[1] + wl[2] * wl[2] + wl[3] * wl[3]);
-  const double hr = gamma / (gamma - 1.0) * wr[4] / wr[0] + 0.5 * (wr[1] * wr[1] + wr[2] * wr[2] + wr[3] * wr[3]);
+  const double enthalpy_factor = gamma / (gamma - 1.0);
+  const double hl = enthalpy_factor * wl[4] / wl[0] + 0.5 * (wl[1] * wl[1] + wl[2] * wl[2] + wl[3] * wl[3]);
+  const double hr = enthalpy_factor * wr[4] / wr[0] + 0.5 * (wr[1] * wr[1] + wr[2] * wr[2] + wr[3] * wr[3]);
   const double rho = sl * sr;
   const double u = (sl * wl[1] + sr * wr[1]) * inv, v = (sl * wl[2] + sr * wr[2]) * inv,
                w = (sl * wl[3] + sr * wr[3]) * inv, h = (sl * hl + sr * hr) * inv;
   const double q2 = u * u + v * v + w * w;
   const double c = std::sqrt(std::max((gamma - 1.0) * (h - 0.5 * q2), 1e-300));
+  const double inv_c = 1.0 / c, inv_c2 = inv_c * inv_c;
   const double un = u * n[0] + v * n[1] + w * n[2];
   const double q = un - vn_grid;
 
@@ -47,11 +50,11 @@ FlowVector roe_flux(const FlowVector& wl, const FlowVector& wr, const Vec3& n, d
   // of the velocity relative to the face (normal component shifted), so a moving face sees what a fixed
   // face sees in the relative flow.
   const double relative_speed = std::sqrt(std::max(q2 - un * un + q * q, 0.0));
-  const double dun_acoustic = options.low_mach ? std::min(1.0, relative_speed / c) * dun : dun;
+  const double dun_acoustic = options.low_mach ? std::min(1.0, relative_speed * inv_c) * dun : dun;
 
-  const double a1 = l1 * (dp - rho * c * dun_acoustic) / (2.0 * c * c);
-  const double a5 = l5 * (dp + rho * c * dun_acoustic) / (2.0 * c * c);
-  const double a2 = l2 * (drho - dp / (c * c));
+  const double a1 = l1 * (dp - rho * c * dun_acoustic) * (0.5 * inv_c2);
+  const double a5 = l5 * (dp + rho * c * dun_acoustic) * (0.5 * inv_c2);
+  const double a2 = l2 * (drho - dp * inv_c2);
   const double ar = l2 * rho;  // shear waves
   const double dut = du - dun * n[0], dvt = dv - dun * n[1], dwt = dw - dun * n[2];
 

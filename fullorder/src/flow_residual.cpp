@@ -38,7 +38,7 @@ namespace {
 std::vector<bool> symmetry_faces(const Mesh& mesh, const std::vector<PatchBoundary>& boundaries) {
   std::vector<bool> use(static_cast<std::size_t>(mesh.num_faces() - mesh.num_interior_faces()), false);
   for (const PatchBoundary& b : boundaries) {
-    if (b.kind != BoundaryKind::symmetry) continue;
+    if (b.kind != BoundaryKind::symmetry && b.kind != BoundaryKind::empty) continue;
     const auto& patches = mesh.patches();
     for (const BoundaryPatch& p : patches)
       if (p.name == b.patch)
@@ -100,8 +100,14 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
       patch_of_face_[static_cast<std::size_t>(f - ni)] = static_cast<int>(p);
   unit_normal_.resize(static_cast<std::size_t>(nf));
   face_area_.resize(static_cast<std::size_t>(nf));
+  centre_direction_.resize(static_cast<std::size_t>(nf));
+  inverse_centre_distance_.resize(static_cast<std::size_t>(nf));
   cache_face_geometry();
   vn_.assign(static_cast<std::size_t>(nf), 0.0);
+  empty_face_.assign(static_cast<std::size_t>(nf - ni), 0);
+  for (Index f = ni; f < nf; ++f)
+    if (boundary_of_face(f).kind == BoundaryKind::empty) empty_face_[static_cast<std::size_t>(f - ni)] = 1;
+  check_empty_faces();
   limiter_.k = options.limiter_k;
   limiter_.length = 1.0;
   const double speed = std::sqrt(free_stream[1] * free_stream[1] + free_stream[2] * free_stream[2] +
@@ -116,6 +122,47 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
   grad_.resize(static_cast<std::size_t>(nc));
   boundary_face_.resize(static_cast<std::size_t>(nf - ni));
   face_flux_.resize(static_cast<std::size_t>(nf));
+}
+
+// A 2-D mesh's empty planes: all their faces normal to one axis and every other face parallel to it (to
+// 1e-9), and the free stream in the planes.
+void FlowResidual::check_empty_faces() const {
+  const Index ni = mesh_.num_interior_faces();
+  const Vec3* axis = nullptr;
+  for (std::size_t b = 0; b < empty_face_.size(); ++b) {
+    if (!empty_face_[b]) continue;
+    const Index f = ni + static_cast<Index>(b);
+    const Vec3& n = unit_normal_[static_cast<std::size_t>(f)];
+    if (!axis) axis = &n;
+    const double along = std::abs(n[0] * (*axis)[0] + n[1] * (*axis)[1] + n[2] * (*axis)[2]);
+    if (std::abs(along - 1.0) > 1e-9) {
+      const Vec3& x = mesh_.face_centroids()[static_cast<std::size_t>(f)];
+      throw std::invalid_argument("patch '" + boundary_of_face(f).patch + "' is empty (2-D) but its face at (" +
+                                  std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
+                                  ") is not parallel to the other empty faces: a 2-D mesh is one cell thick between two "
+                                  "parallel planes");
+    }
+  }
+  if (!axis) return;
+  // An extrusion along the axis: every other face parallel to it (so the two planes' faces of a cell cancel).
+  for (Index f = 0; f < mesh_.num_faces(); ++f) {
+    if (f >= ni && empty_face_[static_cast<std::size_t>(f - ni)]) continue;
+    const Vec3& n = unit_normal_[static_cast<std::size_t>(f)];
+    if (std::abs(n[0] * (*axis)[0] + n[1] * (*axis)[1] + n[2] * (*axis)[2]) > 1e-9) {
+      const Vec3& x = mesh_.face_centroids()[static_cast<std::size_t>(f)];
+      throw std::invalid_argument("the mesh has empty (2-D) patches but is not an extrusion normal to them: the face at (" +
+                                  std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
+                                  ") has a normal component " +
+                                  std::to_string(n[0] * (*axis)[0] + n[1] * (*axis)[1] + n[2] * (*axis)[2]) +
+                                  " along theirs (expected 0)");
+    }
+  }
+  const double speed = std::sqrt(free_stream_[1] * free_stream_[1] + free_stream_[2] * free_stream_[2] +
+                                 free_stream_[3] * free_stream_[3]);
+  const double normal = free_stream_[1] * (*axis)[0] + free_stream_[2] * (*axis)[1] + free_stream_[3] * (*axis)[2];
+  if (std::abs(normal) > 1e-9 * std::max(speed, 1e-300))
+    throw std::invalid_argument("empty (2-D) patches need a free stream in their plane, but it has velocity " +
+                                std::to_string(normal) + " m/s along their normal");
 }
 
 double FlowResidual::face_eddy_viscosity(Index f) const {
@@ -145,6 +192,12 @@ void FlowResidual::set_eddy_viscosity(std::span<const double> mu_t) {
 
 void FlowResidual::set_face_normal_speeds(std::vector<double> vn) {
   if (vn.size() != vn_.size()) throw std::invalid_argument("set_face_normal_speeds: one value per face expected");
+  const Index ni = mesh_.num_interior_faces();
+  for (std::size_t b = 0; b < empty_face_.size(); ++b)
+    if (empty_face_[b] && vn[static_cast<std::size_t>(ni) + b] != 0.0)
+      throw std::invalid_argument("set_face_normal_speeds: patch '" + boundary_of_face(ni + static_cast<Index>(b)).patch +
+                                  "' is empty (2-D), so the mesh may only move in its plane, but a face moves at " +
+                                  std::to_string(vn[static_cast<std::size_t>(ni) + b]) + " m/s along its normal");
   vn_ = std::move(vn);
 }
 
@@ -161,11 +214,21 @@ void FlowResidual::cache_face_geometry() {
     const double a = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
     face_area_[static_cast<std::size_t>(f)] = a;
     unit_normal_[static_cast<std::size_t>(f)] = {s[0] / a, s[1] / a, s[2] / a};
+    // Owner centre to the neighbour's centre (interior) or to the face centroid (boundary).
+    const Vec3& xo = mesh_.cell_centroids()[static_cast<std::size_t>(mesh_.face_owner(f))];
+    const Vec3& xn = f < mesh_.num_interior_faces()
+                         ? mesh_.cell_centroids()[static_cast<std::size_t>(mesh_.face_neighbour(f))]
+                         : mesh_.face_centroids()[static_cast<std::size_t>(f)];
+    const Vec3 d{xn[0] - xo[0], xn[1] - xo[1], xn[2] - xo[2]};
+    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    centre_direction_[static_cast<std::size_t>(f)] = {d[0] / length, d[1] / length, d[2] / length};
+    inverse_centre_distance_[static_cast<std::size_t>(f)] = 1.0 / length;
   }
 }
 
 void FlowResidual::update_geometry() {
   cache_face_geometry();
+  check_empty_faces();
   gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, {}, symmetry_faces(mesh_, boundary_of_patch_));
   interior_gradients_ = LeastSquaresGradients(mesh_, options_.gradient_stencil, symmetry_faces(mesh_, boundary_of_patch_),
                                               symmetry_faces(mesh_, boundary_of_patch_));
@@ -195,7 +258,8 @@ BoundaryState boundary_state(const PatchBoundary& b, const FlowVector& wi, const
   switch (b.kind) {
     case BoundaryKind::farfield: return farfield_state(wi, w_inf, n, vn, gamma);
     case BoundaryKind::slip_wall: return slip_wall_state(wi, n, face_velocity ? *face_velocity : b.wall_velocity);
-    case BoundaryKind::symmetry: return slip_wall_state(wi, n, face_velocity ? *face_velocity : Vec3{0.0, 0.0, 0.0});
+    case BoundaryKind::symmetry:
+    case BoundaryKind::empty: return slip_wall_state(wi, n, face_velocity ? *face_velocity : Vec3{0.0, 0.0, 0.0});
     case BoundaryKind::no_slip_wall: return no_slip_wall_state(wi, face_velocity ? *face_velocity : b.wall_velocity);
     case BoundaryKind::prescribed: return {w_inf, w_inf};
     case BoundaryKind::overset: return {wi, wi};
@@ -278,15 +342,16 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
       const auto nb = static_cast<std::size_t>(mesh_.face_neighbour(f));
       const Vec3 tr = temperature_gradient(nb);
       const double t_right = w_[nb][4] / (w_[nb][0] * gas_constant);
-      const Vec3 d{centres[nb][0] - centres[o][0], centres[nb][1] - centres[o][1], centres[nb][2] - centres[o][2]};
+      const Vec3& e = centre_direction_[fi];
+      const double inverse_length = inverse_centre_distance_[fi];
       for (int i = 0; i < 3; ++i) {
         const Vec3 avg{0.5 * (grad_[o][1 + i][0] + grad_[nb][1 + i][0]), 0.5 * (grad_[o][1 + i][1] + grad_[nb][1 + i][1]),
                        0.5 * (grad_[o][1 + i][2] + grad_[nb][1 + i][2])};
-        g[static_cast<std::size_t>(i)] = corrected_face_gradient(avg, w_[o][1 + i], w_[nb][1 + i], d);
+        g[static_cast<std::size_t>(i)] = corrected_face_gradient(avg, w_[o][1 + i], w_[nb][1 + i], e, inverse_length);
         velocity[static_cast<std::size_t>(i)] = 0.5 * (w_[o][1 + i] + w_[nb][1 + i]);
       }
       const Vec3 avg{0.5 * (tl[0] + tr[0]), 0.5 * (tl[1] + tr[1]), 0.5 * (tl[2] + tr[2])};
-      g[3] = corrected_face_gradient(avg, t_left, t_right, d);
+      g[3] = corrected_face_gradient(avg, t_left, t_right, e, inverse_length);
       temperature = 0.5 * (t_left + t_right);
       if (interior_face_gradients_.has(f)) {  // value and gradient at the face centroid, not at the centres' midpoint
         FlowVector wf;
@@ -332,14 +397,14 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
     } else {
       const auto b = static_cast<std::size_t>(f - ni);
       const FlowVector& wf = boundary_face_[b];
-      const Vec3& xf = face_centres[fi];
-      const Vec3 d{xf[0] - centres[o][0], xf[1] - centres[o][1], xf[2] - centres[o][2]};
+      const Vec3& e = centre_direction_[fi];
+      const double inverse_length = inverse_centre_distance_[fi];
       for (int i = 0; i < 3; ++i) {
-        g[static_cast<std::size_t>(i)] = corrected_face_gradient(grad_[o][1 + i], w_[o][1 + i], wf[1 + i], d);
+        g[static_cast<std::size_t>(i)] = corrected_face_gradient(grad_[o][1 + i], w_[o][1 + i], wf[1 + i], e, inverse_length);
         velocity[static_cast<std::size_t>(i)] = wf[1 + i];
       }
       const double t_face = wf[4] / (wf[0] * gas_constant);
-      g[3] = corrected_face_gradient(tl, t_left, t_face, d);
+      g[3] = corrected_face_gradient(tl, t_left, t_face, e, inverse_length);
       temperature = t_face;
       const BoundaryKind kind = boundary_of_patch_[static_cast<std::size_t>(patch_of_face_[b])].kind;
       heat_flux = kind == BoundaryKind::farfield || kind == BoundaryKind::prescribed;
@@ -369,6 +434,10 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
   for (Index f = 0; f < nf; ++f) {
     const auto fi = static_cast<std::size_t>(f);
     const Vec3& n = unit_normal_[fi];
+    if (f >= ni && empty_face_[static_cast<std::size_t>(f - ni)]) {
+      face_flux_[fi] = FlowVector{};
+      continue;
+    }
     const FlowVector wl = reconstruct(mesh_.face_owner(f), f);
     FlowVector wr;
     if (f < ni) {
@@ -425,7 +494,7 @@ void FlowResidual::spectral_radii(std::span<double> out) const {
       const double r = radius(avg) * face_area_[fi];
       out[static_cast<std::size_t>(o)] += r + viscous_radius(avg, fi, static_cast<std::size_t>(o));
       out[static_cast<std::size_t>(nb)] += r + viscous_radius(avg, fi, static_cast<std::size_t>(nb));
-    } else {
+    } else if (!empty_face_[static_cast<std::size_t>(f - ni)]) {
       const FlowVector& w = w_[static_cast<std::size_t>(o)];
       out[static_cast<std::size_t>(o)] += radius(w) * face_area_[fi] + viscous_radius(w, fi, static_cast<std::size_t>(o));
     }
@@ -505,7 +574,7 @@ void FlowResidual::add_jacobian(BlockSparseMatrix& jacobian) const {
         out.add(S::neighbour, S::owner, dv, -area);
         out.add(S::neighbour, S::neighbour, dv, area);
       }
-    } else {
+    } else if (!empty_face_[static_cast<std::size_t>(f - ni)]) {
       const FlowVector f0 = face_flux(f, wl, nullptr);
       out.add(S::owner, S::owner, derivative(f, wl, nullptr, true, f0), area);
       const auto b = static_cast<std::size_t>(f - ni);

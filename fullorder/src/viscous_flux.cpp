@@ -6,9 +6,7 @@ namespace wingrock::fullorder {
 
 Vec3 corrected_face_gradient(const Vec3& g, double phi_left, double phi_right, const Vec3& d) {
   const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  const Vec3 e{d[0] / length, d[1] / length, d[2] / length};
-  const double correction = (phi_right - phi_left) / length - (g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
-  return {g[0] + correction * e[0], g[1] + correction * e[1], g[2] + correction * e[2]};
+  return corrected_face_gradient(g, phi_left, phi_right, Vec3{d[0] / length, d[1] / length, d[2] / length}, 1.0 / length);
 }
 
 FlowVector viscous_flux(const Vec3& velocity, const VelocityTemperatureGradient& g, const Vec3& n, double mu,

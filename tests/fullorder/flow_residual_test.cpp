@@ -32,6 +32,20 @@ std::vector<PatchBoundary> all(BoundaryKind kind) {
   return b;
 }
 
+// max |R| over cells and equations for the uniform state w_inf.
+double largest_uniform_flow_residual(const Mesh& mesh, const FlowVector& w_inf, const std::vector<PatchBoundary>& b,
+                                     const SpatialOptions& options) {
+  const Gas gas;
+  FlowResidual residual(mesh, gas, w_inf, b, options);
+  std::vector<FlowVector> u(static_cast<std::size_t>(mesh.num_cells()), conservative_from_primitive(w_inf, gas.gamma));
+  std::vector<FlowVector> r(u.size());
+  residual.evaluate(u, r);
+  double worst = 0.0;
+  for (const FlowVector& rc : r)
+    for (double v : rc) worst = std::max(worst, std::abs(v));
+  return worst;
+}
+
 struct Case {
   BlockCellShape shape;
   const char* flux;
@@ -85,19 +99,71 @@ TEST(FreeStream, PreservedAlongSlipWallsAndSymmetryPlanes) {
   spec.shape = BlockCellShape::prism;
   Mesh mesh = block_mesh(spec);
   distort_block_interior(spec, mesh, 0.25, 5);
-  const Gas gas;
   const FlowVector w_inf{1.225, 25.0, 0.0, 0.0, 101325.0};
   std::vector<PatchBoundary> b = {{"imin", BoundaryKind::farfield},  {"imax", BoundaryKind::farfield},
                                   {"jmin", BoundaryKind::slip_wall}, {"jmax", BoundaryKind::slip_wall},
                                   {"kmin", BoundaryKind::symmetry},  {"kmax", BoundaryKind::symmetry}};
-  FlowResidual residual(mesh, gas, w_inf, b, SpatialOptions{});
-  std::vector<FlowVector> u(static_cast<std::size_t>(mesh.num_cells()), conservative_from_primitive(w_inf, gas.gamma));
-  std::vector<FlowVector> r(u.size());
-  residual.evaluate(u, r);
-  double worst = 0.0;
-  for (const FlowVector& rc : r)
-    for (double v : rc) worst = std::max(worst, std::abs(v));
-  EXPECT_LT(worst, 1e-12 * (1.225 * 625.0 + 101325.0));
+  EXPECT_LT(largest_uniform_flow_residual(mesh, w_inf, b, SpatialOptions{}), 1e-12 * (1.225 * 625.0 + 101325.0));
+}
+
+// The same with the z planes empty (2-D: no flux through them). Reference: R = 0, tolerance as above.
+TEST(FreeStream, PreservedWithEmptyPlanes) {
+  BlockMeshSpec spec;
+  spec.ni = 8;
+  spec.nj = 4;
+  spec.nk = 1;
+  // Curved and skewed in the plane (distort_block_interior moves the two planes' nodes apart: not 2-D).
+  spec.map = [](double x, double y, double z) {
+    return Vec3{3.0 * x * x + x + 0.3 * std::sin(std::numbers::pi * y), 1.5 * y + 0.2 * x * x, 0.2 * z};
+  };
+  spec.shape = BlockCellShape::prism;
+  Mesh mesh = block_mesh(spec);
+  const FlowVector w_inf{1.225, 25.0, 3.0, 0.0, 101325.0};
+  std::vector<PatchBoundary> b = {{"imin", BoundaryKind::farfield}, {"imax", BoundaryKind::farfield},
+                                  {"jmin", BoundaryKind::farfield}, {"jmax", BoundaryKind::farfield},
+                                  {"kmin", BoundaryKind::empty},    {"kmax", BoundaryKind::empty}};
+  SpatialOptions options;
+  options.model = FlowModel::navier_stokes;
+  EXPECT_LT(largest_uniform_flow_residual(mesh, w_inf, b, options), 1e-12 * (1.225 * 634.0 + 101325.0));
+}
+
+// Empty planes are refused unless they are one pair of parallel planes with the flow in them; the error
+// names the patch or the velocity.
+TEST(FlowResidual, EmptyPlanesMustBeParallelAndHoldTheFlow) {
+  const Mesh mesh = block_mesh(BlockMeshSpec{});
+  std::vector<PatchBoundary> b = all(BoundaryKind::farfield);
+  b[0].kind = BoundaryKind::empty;  // imin
+  b[4].kind = BoundaryKind::empty;  // kmin
+  try {
+    FlowResidual residual(mesh, Gas{}, FlowVector{1.2, 10, 0, 0, 1e5}, b, SpatialOptions{});
+    FAIL() << "an empty imin and kmin were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("is not parallel to the other empty faces"), std::string::npos) << e.what();
+  }
+  {  // not an extrusion: the two planes' nodes moved apart
+    BlockMeshSpec spec;
+    spec.ni = spec.nj = 4;
+    spec.nk = 1;
+    Mesh twisted = block_mesh(spec);
+    distort_block_interior(spec, twisted, 0.25, 3);
+    b = all(BoundaryKind::farfield);
+    b[4].kind = b[5].kind = BoundaryKind::empty;
+    try {
+      FlowResidual residual(twisted, Gas{}, FlowVector{1.2, 10, 0, 0, 1e5}, b, SpatialOptions{});
+      FAIL() << "a twisted one-cell-thick mesh was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("not an extrusion"), std::string::npos) << e.what();
+    }
+  }
+  b = all(BoundaryKind::farfield);
+  b[4].kind = b[5].kind = BoundaryKind::empty;
+  EXPECT_NO_THROW(FlowResidual(mesh, Gas{}, FlowVector{1.2, 10, 2, 0, 1e5}, b, SpatialOptions{}));
+  try {
+    FlowResidual residual(mesh, Gas{}, FlowVector{1.2, 10, 0, 1, 1e5}, b, SpatialOptions{});
+    FAIL() << "a free stream across the empty planes was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("along their normal"), std::string::npos) << e.what();
+  }
 }
 
 // Least-squares gradients reproduce a linear field exactly on every cell type (reference: the field's

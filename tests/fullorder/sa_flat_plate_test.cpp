@@ -1,7 +1,7 @@
 // Spalart-Allmaras RANS on the NASA TMR zero-pressure-gradient flat plate (M = 0.2, Re = 5e6 per metre,
 // T = 300 K; https://turbmodels.larc.nasa.gov/flatplate.html) against TMR's finest-grid SA skin friction
 // Cf(x = 0.97) = 0.002706 (CFL3D / FUN3D on 545x385). Mesh: tmr_flat_plate_mesh (nested family).
-// Far field (characteristic) on inflow, outflow and top, symmetry ahead of the plate and on the z sides,
+// Far field (characteristic) on inflow, outflow and top, symmetry ahead of the plate, the z sides empty (2-D),
 // adiabatic no-slip plate; Roe (LM-Roe), second order without limiter; SA loosely coupled.
 //
 // ctest: 35x25 converges 8 orders (both residuals) with Cf(0.97) within the tolerance that grid deserves;
@@ -14,7 +14,9 @@
 // WINGROCK_SA_TCFL (turbulence CFL factor), WINGROCK_SA_LAMINAR (no eddy viscosity), WINGROCK_SA_CF_HISTORY
 // (Cf(0.97) after every iteration, appended to that file), WINGROCK_SA_SEQUENCE=N (grid sequencing: every
 // level but the last of WINGROCK_SA_LEVELS runs at most N iterations and starts the next one through
-// locate_donor_cells; the CPU time in the history counts from the first level).
+// locate_donor_cells; the CPU time in the history counts from the first level), WINGROCK_SA_LAST_ITERATIONS=N
+// (at most N iterations on the last level), WINGROCK_SA_SIDES=symmetry (the z planes as symmetry planes
+// instead of empty).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -57,7 +59,7 @@ struct FlatPlateRun {
 };
 
 FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_name, int max_iterations = 2000,
-                            const FlatPlateRun* start = nullptr) {
+                            const FlatPlateRun* start = nullptr, BoundaryKind sides = BoundaryKind::empty) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines appear while the study runs
   TmrFlatPlateSpec spec;
   spec.level = level;
@@ -71,8 +73,8 @@ FlatPlateRun run_flat_plate(const std::string& level, const std::string& model_n
   const FlowVector w_inf{rho, speed, 0.0, 0.0, rho * gas.gas_constant * temperature};
   const std::vector<PatchBoundary> b = {{"inflow", BoundaryKind::farfield},         {"outflow", BoundaryKind::farfield},
                                         {"top", BoundaryKind::farfield},            {"symmetry_ahead", BoundaryKind::symmetry},
-                                        {"plate", BoundaryKind::no_slip_wall},      {"side_minus", BoundaryKind::symmetry},
-                                        {"side_plus", BoundaryKind::symmetry}};
+                                        {"plate", BoundaryKind::no_slip_wall},      {"side_minus", sides},
+                                        {"side_plus", sides}};
   SpatialOptions options;
   options.model = FlowModel::navier_stokes;
   options.limiter = false;
@@ -213,6 +215,17 @@ TEST(SaFlatPlate, DISABLED_MediumLevelIsCloserThanCoarse) {
   EXPECT_LT(std::abs(medium.cf097 - kTmrCf097), std::abs(coarse.cf097 - kTmrCf097));
 }
 
+// The 2-D planes as `empty` (no flux through them, as OpenFOAM's empty) against symmetry planes: for a 2-D
+// flow the fluxes through the two symmetry faces of a cell cancel exactly, so the converged solutions agree
+// to the convergence level (8 orders): 1e-6 relative in Cf and CD.
+TEST(SaFlatPlate, EmptySidesGiveTheSymmetryPlaneSolution) {
+  const FlatPlateRun empty = run_flat_plate("35x25", "sa", 2000, nullptr, BoundaryKind::empty);
+  const FlatPlateRun symmetry = run_flat_plate("35x25", "sa", 2000, nullptr, BoundaryKind::symmetry);
+  ASSERT_TRUE(empty.converged && symmetry.converged) << empty.stop_reason << " / " << symmetry.stop_reason;
+  EXPECT_NEAR(empty.cf097, symmetry.cf097, 1e-6 * symmetry.cf097);
+  EXPECT_NEAR(empty.cd, symmetry.cd, 1e-6 * symmetry.cd);
+}
+
 TEST(SaFlatPlate, NegativeSaAgreesOnAttachedFlow) {
   const FlatPlateRun sa = run_flat_plate("35x25", "sa");
   const FlatPlateRun neg = run_flat_plate("35x25", "sa_neg");
@@ -232,10 +245,15 @@ TEST(SaFlatPlate, DISABLED_Study) {
   std::vector<std::string> names;
   while (std::getline(list, level, ',')) names.push_back(level);
   const char* sequence = std::getenv("WINGROCK_SA_SEQUENCE");
+  // WINGROCK_SA_LAST_ITERATIONS=N: at most N iterations on the last level (experiments on the time to Cf,
+  // which need not converge to 8 orders).
+  const char* last = std::getenv("WINGROCK_SA_LAST_ITERATIONS");
+  const char* sides = std::getenv("WINGROCK_SA_SIDES");  // the z planes: empty (default) or symmetry
   for (std::size_t i = 0; i < names.size(); ++i) {
     const bool coarser = sequence && i + 1 < names.size();
     const FlatPlateRun* start = sequence && i > 0 ? &runs.back().second : nullptr;
-    runs.emplace_back(names[i], run_flat_plate(names[i], "sa", coarser ? std::atoi(sequence) : 4000, start));
+    runs.emplace_back(names[i], run_flat_plate(names[i], "sa", coarser ? std::atoi(sequence) : last ? std::atoi(last) : 4000, start,
+                                               sides ? *parse_boundary_kind(sides) : BoundaryKind::empty));
   }
   std::printf("\n| grid | Cf(x = 0.97) | vs TMR 0.002706 | CD (plate) | iterations | wall time (s) | drops (flow / SA) |\n"
               "|---|---|---|---|---|---|---|\n");
@@ -249,7 +267,7 @@ TEST(SaFlatPlate, DISABLED_Study) {
       for (const auto& [x, cf] : r.cf) csv << name << ',' << x << ',' << cf << '\n';
   }
   for (std::size_t i = 0; i < runs.size(); ++i)
-    if (!sequence || i + 1 == runs.size()) EXPECT_TRUE(runs[i].second.converged) << runs[i].first << ": " << runs[i].second.stop_reason;
+    if ((!sequence || i + 1 == runs.size()) && !last) EXPECT_TRUE(runs[i].second.converged) << runs[i].first << ": " << runs[i].second.stop_reason;
 }
 
 }  // namespace

@@ -24,7 +24,11 @@
 
 namespace wingrock::fullorder {
 
-enum class BoundaryKind { farfield, slip_wall, no_slip_wall, symmetry, prescribed, overset };
+// empty: the two planes of a one-cell-thick 2-D mesh (OpenFOAM's "empty"). No flux crosses them and the
+// gradients see the cell's mirror image; for a 2-D flow (no velocity along the planes' normal) the result
+// is that of symmetry planes, whose fluxes cancel across each cell, without computing them. FlowResidual
+// refuses empty faces that are not all normal to one axis, or a free stream with velocity along it.
+enum class BoundaryKind { farfield, slip_wall, no_slip_wall, symmetry, prescribed, overset, empty };
 std::string_view to_string(BoundaryKind kind);
 std::optional<BoundaryKind> parse_boundary_kind(std::string_view name);  // the names above
 

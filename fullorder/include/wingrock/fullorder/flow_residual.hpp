@@ -143,7 +143,11 @@ class FlowResidual {
   const Vec3* face_velocity(std::size_t boundary_face) const {  // boundary_velocity_ entry or null
     return boundary_velocity_.empty() ? nullptr : &boundary_velocity_[boundary_face];
   }
-  void cache_face_geometry();  // unit_normal_, face_area_ from the mesh
+  void cache_face_geometry();  // unit_normal_, face_area_, centre_direction_, inverse_centre_distance_
+  std::vector<Vec3> centre_direction_;           // per face: unit vector owner centre -> neighbour centre or face centroid
+  std::vector<double> inverse_centre_distance_;  // per face: 1 / that distance
+  void check_empty_faces() const;  // throws std::invalid_argument (see BoundaryKind::empty)
+  std::vector<char> empty_face_;   // per boundary face: 1 on empty (2-D) planes, which carry no flux
   double face_eddy_viscosity(Index face) const;  // mu_t on a face (0 when laminar and on walls)  // farfield_outside_ or the free stream
   // work arrays
   std::vector<FlowVector> w_, boundary_face_, face_flux_, psi_;

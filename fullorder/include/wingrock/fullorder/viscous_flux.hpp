@@ -18,6 +18,13 @@ using VelocityTemperatureGradient = std::array<Vec3, 4>;
 // Face gradient with the correction along the cell-to-cell direction (the "face-gradient correction"
 // that damps odd-even modes): g_f = g_avg + ((phi_R - phi_L) / |d| - g_avg . e) e, e = d / |d|.
 Vec3 corrected_face_gradient(const Vec3& g_average, double phi_left, double phi_right, const Vec3& d);
+// The same with e and 1 / |d| given (cached per face by the residual, which calls this for four
+// quantities on every face).
+inline Vec3 corrected_face_gradient(const Vec3& g, double phi_left, double phi_right, const Vec3& e,
+                                    double inverse_length) {
+  const double correction = (phi_right - phi_left) * inverse_length - (g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
+  return {g[0] + correction * e[0], g[1] + correction * e[1], g[2] + correction * e[2]};
+}
 
 // Viscous flux per unit area on a face with unit normal n; `velocity` the face velocity, mu, k the
 // (total) viscosity and heat conductivity.
