@@ -406,11 +406,18 @@ int run_derivatives(const DerivativesSettings& s, const CommandContext& context)
   progress.message(std::to_string(forced.size()) + " forced, " + std::to_string(statics.size()) + " static curves, " +
                    std::to_string(rotary.size()) + " rotary records analysed");
   for (const auto& f : forced)
-    if (!f.derivatives.transient.periodic)
-      context.err << "wingrock: warning: derivatives: record '" << f.record->name
-                  << "': no two consecutive periods agree (not periodic, or too short); the last "
-                  << forced_options.transient.min_periods_kept << " whole periods were used\n";
-
+    if (!f.derivatives.transient.periodic) {
+      const auto& mismatch = f.derivatives.transient.period_mismatch;
+      const int kept = forced_options.transient.min_periods_kept;
+      context.err << "wingrock: warning: derivatives: record '" << f.record->name << "': "
+                  << (mismatch.empty()
+                          ? "too short to check that it is periodic (no more than " + std::to_string(kept) +
+                                " whole periods); they were used as they are"
+                          : "no two consecutive periods agree (not periodic, or too short; the last pair differs by " +
+                                format_number(100.0 * mismatch.back()) + " % of the amplitude); the last " +
+                                std::to_string(kept) + " whole periods were used")
+                  << "\n";
+    }
   json results;
   results["records"] = json::array();
   for (const auto& f : forced) results["records"].push_back(forced_json(f));
