@@ -1,6 +1,9 @@
 #include "wingrock/pipeline_file.hpp"
 
 #include <filesystem>
+#include <sstream>
+
+#include <toml++/toml.h>
 
 namespace wingrock::cli {
 namespace {
@@ -82,8 +85,18 @@ std::string pipeline_options_markdown() {
   });
 }
 
-PipelineSettings load_pipeline_file(const std::string& path) {
-  const ResolvedOptions r = pipeline_options().load_file(path);
+PipelineSettings load_pipeline_file(const std::string& path, const std::string& campaign) {
+  ResolvedOptions r = pipeline_options().load_file(path);  // validates the file as written first
+  if (!campaign.empty()) {
+    toml::table table = toml::parse_file(path);
+    if (!table.contains("input")) table.insert("input", toml::table{});
+    toml::table& input = *table["input"].as_table();
+    input.erase("store");
+    input.insert_or_assign("campaign", fs::absolute(campaign).lexically_normal().string());
+    std::ostringstream text;
+    text << table;
+    r = pipeline_options().load_string(text.str(), path + " (input.campaign from --campaign)");
+  }
   const fs::path base = fs::absolute(fs::path(path)).parent_path();
   PipelineSettings s;
   s.source = path;

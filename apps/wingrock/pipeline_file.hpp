@@ -40,7 +40,9 @@ struct PipelineSettings {
 };
 
 // Loads and validates a pipeline file; relative paths are taken from the file's folder. Throws
-// OptionError (FILE:LINE ...) for a bad file, naming the key.
-PipelineSettings load_pipeline_file(const std::string& path);
+// OptionError (FILE:LINE ...) for a bad file, naming the key. A non-empty `campaign` (a path from the
+// working directory: `wingrock run --campaign`) replaces the file's input.store / input.campaign by
+// input.campaign = that file, in the settings and in the resolved pipeline stored with the results.
+PipelineSettings load_pipeline_file(const std::string& path, const std::string& campaign = {});
 
 }  // namespace wingrock::cli

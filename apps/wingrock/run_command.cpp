@@ -181,6 +181,9 @@ CLI::App* add_run_command(CLI::App& app, RunSettings& s) {
   cmd->add_option("PIPELINE", s.pipeline_file, "pipeline file (TOML, docs/pipeline-file.md)");
   cmd->add_option("--json", s.json, "headline numbers (JSON)");
   cmd->add_flag("--force", s.force, "rerun every stage (ignore the cache)");
+  cmd->add_option("--campaign", s.campaign,
+                  "run this campaign file first (the CFD; resumable, complete cases skipped) and use its store "
+                  "instead of the pipeline file's input");
   cmd->add_flag("--list-options", s.list_options, "print the pipeline-file reference (Markdown) and exit");
   return cmd;
 }
@@ -193,7 +196,7 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
   if (rs.pipeline_file.empty()) throw UsageError("run: PIPELINE is required (or --list-options)");
   PipelineSettings p;
   try {
-    p = load_pipeline_file(rs.pipeline_file);
+    p = load_pipeline_file(rs.pipeline_file, rs.campaign);
   } catch (const OptionError& e) {
     throw UsageError(e.what());
   }

@@ -20,6 +20,7 @@ namespace wingrock::cli {
 struct RunSettings {
   std::string pipeline_file;
   std::string json;           // headline numbers (also REPORT_DIR/summary.json)
+  std::string campaign;       // --campaign: run this campaign first and read its store (replaces input.*)
   bool force = false;         // rerun every stage
   bool list_options = false;  // print the pipeline-file reference (Markdown) and exit
 };

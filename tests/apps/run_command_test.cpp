@@ -69,6 +69,29 @@ TEST(RunCommand, BadPipelineFilesNameTheKey) {
   }
 }
 
+// --campaign replaces the file's input by input.campaign (absolute, from the working directory), in the
+// settings and in the resolved pipeline that every output stores; the rest of the file is kept.
+TEST(RunCommand, CampaignFlagReplacesTheFilesInput) {
+  TempDir dir("run_campaign_flag");
+  const std::string path = dir.write("p.toml", pipeline_text("store.h5", 30.0));
+  const std::string campaign = dir / "c.toml";
+  const wingrock::cli::PipelineSettings plain = wingrock::cli::load_pipeline_file(path);
+  EXPECT_EQ(fs::path(plain.store).filename(), "store.h5");
+  EXPECT_TRUE(plain.campaign.empty());
+  const wingrock::cli::PipelineSettings cfd = wingrock::cli::load_pipeline_file(path, campaign);
+  EXPECT_TRUE(cfd.store.empty());
+  EXPECT_EQ(fs::path(cfd.campaign), fs::absolute(campaign).lexically_normal());
+  EXPECT_NE(cfd.resolved_toml.find("campaign = \"" + fs::absolute(campaign).lexically_normal().string() + "\""),
+            std::string::npos) << cfd.resolved_toml;
+  EXPECT_EQ(cfd.resolved_toml.find("store ="), std::string::npos) << cfd.resolved_toml;
+  EXPECT_EQ(cfd.predict_alpha_deg, plain.predict_alpha_deg);
+  EXPECT_EQ(cfd.report_dir, plain.report_dir);
+  // The command line: a missing campaign file is named.
+  const RunResult r = run({"run", path, "--campaign", dir / "missing.toml"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("key 'input.campaign': file"), std::string::npos) << r.err;
+}
+
 // The whole pipeline, then caching: a rerun skips every stage; a changed prediction reruns only that stage.
 TEST(RunCommand, SyntheticCampaignEndToEnd) {
   TempDir dir("run_e2e");
