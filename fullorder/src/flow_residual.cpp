@@ -271,7 +271,7 @@ bool physical(const FlowVector& w) { return w[0] > 0.0 && w[4] > 0.0 && std::isf
 
 }  // namespace
 
-void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<FlowVector> residual) {
+void FlowResidual::update_state(std::span<const FlowVector> conservative) {
   const Index nc = mesh_.num_cells(), nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
   const double gamma = gas_.gamma;
   for (Index c = 0; c < nc; ++c) {
@@ -318,6 +318,16 @@ void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<
     if (options_.cell_gradient == "quadratic_fit") cell_quadratic_.compute(w_, boundary_face_, grad_);
     if (second && options_.limiter) limiter_.compute(mesh_, w_, boundary_face_, grad_, psi_);
   }
+}
+
+void FlowResidual::evaluate(std::span<const FlowVector> conservative, std::span<FlowVector> residual) {
+  update_state(conservative);
+  const Index nc = mesh_.num_cells(), nf = mesh_.num_faces(), ni = mesh_.num_interior_faces();
+  const double gamma = gas_.gamma;
+  const bool second = options_.order == 2;
+  const bool viscous = options_.model == FlowModel::navier_stokes;
+  const auto centres = mesh_.cell_centroids();
+  const auto face_centres = mesh_.face_centroids();
   const double gas_constant = gas_.gas_constant;
   const double cp = gamma * gas_constant / (gamma - 1.0);
   // grad T from grad rho and grad p: T = p / (rho R).

@@ -248,23 +248,27 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
         for (int k = 0; k < kFlowVariables; ++k) u[static_cast<std::size_t>(c)][k] += du[c * kFlowVariables + k];
       try {
         impose();
-        const double next = evaluate(u);
-        accepted = std::isfinite(next) && next < 1e3 * std::max(current, first);
-        if (!accepted) report.reason = "the residual grew to " + std::to_string(next);
-        double after = next;
-        if (accepted && turbulence_) {
-          // Loose coupling: the turbulence step at the new mean flow, then mu_t and the mean-flow residual
-          // with it.
+        double next = 0.0;
+        if (!turbulence_) {
+          next = evaluate(u);
+          accepted = std::isfinite(next) && next < 1e3 * std::max(current, first);
+          if (!accepted) report.reason = "the residual grew to " + std::to_string(next);
+        } else {
+          // Loose coupling: the turbulence step at the new mean flow (its states and gradients only: the
+          // mean-flow residual with the old mu_t would be thrown away), then mu_t and the mean-flow
+          // residual with it, which decides acceptance and the CFL.
+          residual_.update_state(u);
           const TurbulenceStep step = turbulence_->implicit_step(cfl);
           report.turbulence_residual = step.residual;
           report.turbulence_linear_iterations = step.linear_iterations;
           impose();
           turbulence_->update_eddy_viscosity();
-          after = evaluate(u);
-          accepted = std::isfinite(after) && std::isfinite(step.residual);
-          if (!accepted) report.reason = "the residual with the new eddy viscosity is not finite";
+          next = evaluate(u);
+          accepted = std::isfinite(next) && std::isfinite(step.residual) && next < 1e3 * std::max(current, first);
+          if (!accepted) report.reason = "the residual with the new eddy viscosity grew to " + std::to_string(next);
           turbulence_current = step.residual;
         }
+        const double after = next;
         if (accepted) {
           // Grow the CFL only while the residual falls and the linear solve reached its tolerance: a
           // larger step than the preconditioned Krylov solver can resolve only wastes iterations.

@@ -66,6 +66,10 @@ class FlowResidual {
   // conservative: one state per cell; residual: one vector per cell (overwritten).
   // Throws std::domain_error naming the cell if a state has non-positive density or pressure.
   void evaluate(std::span<const FlowVector> conservative, std::span<FlowVector> residual);
+  // The first part of evaluate() alone: the primitive states, boundary-face states and gradients of
+  // `conservative` (what primitive(), boundary_face_states() and gradients() return, and what a
+  // turbulence model reads), without the fluxes. Throws as evaluate() does.
+  void update_state(std::span<const FlowVector> conservative);
 
   // Convective spectral radius per cell, sum over faces of (|q_f| + c_f) |S_f| (for local time steps),
   // from the primitive states of the last evaluate().
