@@ -56,14 +56,16 @@ const char* to_string(CellRole role) {
   return "?";
 }
 
-std::vector<std::string> overset_interpolation_names() { return {"least_squares", "donor_cell"}; }
+std::vector<std::string> overset_interpolation_names() {
+  return {"least_squares", "quadratic_least_squares", "donor_cell"};
+}
 
 std::string OversetOptions::validate() const {
   if (fringe_layers < 2)
     return "fringe_layers = " + std::to_string(fringe_layers) + ": must be >= 2 (the second-order stencil needs two layers)";
   const auto names = overset_interpolation_names();
   if (std::find(names.begin(), names.end(), interpolation) == names.end())
-    return "interpolation = '" + interpolation + "': must be one of least_squares, donor_cell";
+    return "interpolation = '" + interpolation + "': must be one of least_squares, quadratic_least_squares, donor_cell";
   if (!(min_donor_quality > 0.0 && min_donor_quality <= 1.0))
     return "min_donor_quality = " + std::to_string(min_donor_quality) + ": must be in (0, 1]";
   if (orphan_rule != "nearest_donor" && orphan_rule != "error")
@@ -386,7 +388,8 @@ void OversetAssembly::assemble() {
   }
 
   // 6-7. Stencils and orphans.
-  const bool least_squares = options_.interpolation == "least_squares";
+  const bool quadratic = options_.interpolation == "quadratic_least_squares";
+  const bool least_squares = options_.interpolation == "least_squares" || quadratic;
   DonorStencils st;
   auto valid = [&](Index d) {
     const CellRole r = roles[static_cast<std::size_t>(d)];
@@ -448,15 +451,30 @@ void OversetAssembly::assemble() {
     const std::size_t b = cell_comp[static_cast<std::size_t>(d)];
     const Vec3 p = inverse_apply(place[b], centres[cs]);  // receptor centre in the donor's frame
     points.assign(1, d);
-    if (least_squares && !orphan)
+    if (least_squares && !orphan) {
       for (const Index f : ref.cell_faces(d)) {
         const Index nb = neighbour(d, f);
         if (nb >= 0 && valid(nb)) points.push_back(nb);
       }
-    std::vector<double> w = overset::linear_least_squares_weights(ref.cell_centroids(), points, p);
-    double sum_abs = 0.0;
-    for (double v : w) sum_abs += std::abs(v);
-    double quality = w.empty() ? 0.0 : 1.0 / sum_abs;
+      if (quadratic) {  // and their face neighbours: >= 10 points for the quadratic fit
+        const std::size_t ring = points.size();
+        for (std::size_t i = 1; i < ring; ++i)
+          for (const Index f : ref.cell_faces(points[i])) {
+            const Index nb = neighbour(points[i], f);
+            if (nb >= 0 && valid(nb) && std::find(points.begin(), points.end(), nb) == points.end()) points.push_back(nb);
+          }
+      }
+    }
+    auto quality_of = [](const std::vector<double>& weights) {
+      double sum_abs = 0.0;
+      for (double v : weights) sum_abs += std::abs(v);
+      return weights.empty() ? 0.0 : 1.0 / sum_abs;
+    };
+    std::vector<double> w;
+    if (quadratic && !orphan) w = overset::quadratic_least_squares_weights(ref.cell_centroids(), points, p);
+    if (quadratic && !w.empty() && quality_of(w) >= options_.min_donor_quality) ++statistics_.quadratic_stencils;
+    else w = overset::linear_least_squares_weights(ref.cell_centroids(), points, p);  // (or the quadratic's fallback)
+    double quality = quality_of(w);
     if (w.empty() || quality < options_.min_donor_quality) {
       if (!w.empty() || points.size() > 1) ++statistics_.low_quality_stencils;
       points.assign(1, d);

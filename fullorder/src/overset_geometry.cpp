@@ -111,10 +111,15 @@ bool WallSurface::inside(const Vec3& p) const {
   return crossings % 2 == 1;
 }
 
-std::vector<double> linear_least_squares_weights(std::span<const Vec3> centroids, std::span<const Index> points,
-                                                 const Vec3& target) {
+namespace {
+
+// Minimum-norm least-squares weights: u(target) ~ sum_j w_j u_j with w = A (A^T A)^-1 b for the basis
+// rows of A (one per point) and b the basis at the target; empty when A^T A is (nearly) singular.
+template <int K, class Basis>
+std::vector<double> least_squares_weights(std::span<const Vec3> centroids, std::span<const Index> points,
+                                          const Vec3& target, Basis basis) {
   const std::size_t n = points.size();
-  if (n < 4) return {};
+  if (n < static_cast<std::size_t>(K)) return {};
   const Vec3& x0 = centroids[static_cast<std::size_t>(points[0])];
   double scale = 0.0;
   for (Index j : points) {
@@ -122,19 +127,36 @@ std::vector<double> linear_least_squares_weights(std::span<const Vec3> centroids
     scale = std::max(scale, std::sqrt(dot(d, d)));
   }
   if (!(scale > 0.0)) return {};
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(n), 4);
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vec3 d = sub(centroids[static_cast<std::size_t>(points[j])], x0);
-    a.row(static_cast<Eigen::Index>(j)) << 1.0, d[0] / scale, d[1] / scale, d[2] / scale;
-  }
-  const Eigen::Matrix4d m = a.transpose() * a;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(m);
-  if (eig.eigenvalues()[0] < 1e-10 * eig.eigenvalues()[3]) return {};
-  const Vec3 dt = sub(target, x0);
-  const Eigen::Vector4d b(1.0, dt[0] / scale, dt[1] / scale, dt[2] / scale);
-  const Eigen::Vector4d z = m.ldlt().solve(b);
+  auto scaled = [&](const Vec3& x) {
+    const Vec3 d = sub(x, x0);
+    return Vec3{d[0] / scale, d[1] / scale, d[2] / scale};
+  };
+  Eigen::Matrix<double, Eigen::Dynamic, K> a(static_cast<Eigen::Index>(n), K);
+  for (std::size_t j = 0; j < n; ++j) a.row(static_cast<Eigen::Index>(j)) = basis(scaled(centroids[static_cast<std::size_t>(points[j])]));
+  const Eigen::Matrix<double, K, K> m = a.transpose() * a;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, K, K>> eig(m);
+  if (eig.eigenvalues()[0] < 1e-10 * eig.eigenvalues()[K - 1]) return {};
+  const Eigen::Matrix<double, K, 1> z = m.ldlt().solve(basis(scaled(target)).transpose());
   const Eigen::VectorXd w = a * z;
   return std::vector<double>(w.data(), w.data() + n);
+}
+
+}  // namespace
+
+std::vector<double> linear_least_squares_weights(std::span<const Vec3> centroids, std::span<const Index> points,
+                                                 const Vec3& target) {
+  return least_squares_weights<4>(centroids, points, target, [](const Vec3& d) {
+    return Eigen::Matrix<double, 1, 4>(1.0, d[0], d[1], d[2]);
+  });
+}
+
+std::vector<double> quadratic_least_squares_weights(std::span<const Vec3> centroids, std::span<const Index> points,
+                                                    const Vec3& target) {
+  return least_squares_weights<10>(centroids, points, target, [](const Vec3& d) {
+    Eigen::Matrix<double, 1, 10> row;
+    row << 1.0, d[0], d[1], d[2], d[0] * d[0], d[1] * d[1], d[2] * d[2], d[0] * d[1], d[1] * d[2], d[0] * d[2];
+    return row;
+  });
 }
 
 }  // namespace wingrock::fullorder::overset

@@ -42,4 +42,10 @@ class WallSurface {
 std::vector<double> linear_least_squares_weights(std::span<const Vec3> centroids, std::span<const Index> points,
                                                  const Vec3& target);
 
+// The same for the full quadratic u(x) ~ a + g . d + d^T H d / 2 (10 coefficients): exact for quadratic
+// fields (third-order interpolation). Empty when fewer than 10 points or the fit is not determined
+// (e.g. points on two planes).
+std::vector<double> quadratic_least_squares_weights(std::span<const Vec3> centroids, std::span<const Index> points,
+                                                    const Vec3& target);
+
 }  // namespace wingrock::fullorder::overset

@@ -277,12 +277,13 @@ TEST(OversetAssembly, LinearFieldsExact) {
 // Acceptance (issue 5): order >= 1.9 of the max receptor error of a smooth field on refined overlapping
 // grids. Levels n = 10, 20, 40 (hexahedra) and 8, 16, 32 (tetrahedral inner box), both components refined
 // together, the inner box rotated and shifted. The reference is the exact field at the receptor centres.
-void check_second_order(BlockCellShape shape, const std::vector<int>& levels) {
+void check_order(BlockCellShape shape, const std::vector<int>& levels, const OversetOptions& options, double order_min,
+                 double pairwise_min) {
   {
     std::vector<double> errors;
     for (int n : levels) {
       auto t = two_boxes(n, shape);
-      OversetAssembly assembly(*t.composite, t.boundaries);
+      OversetAssembly assembly(*t.composite, t.boundaries, options);
       assembly.assemble();
       EXPECT_EQ(assembly.statistics().orphan_cells, 0);
       errors.push_back(max_receptor_error(assembly, t.composite->mesh()));
@@ -307,15 +308,69 @@ void check_second_order(BlockCellShape shape, const std::vector<int>& levels) {
     for (std::size_t i = 1; i < errors.size(); ++i) {
       const double pairwise = std::log(errors[i - 1] / errors[i]) / std::log(2.0);
       std::printf("shape %d pairwise order %.3f\n", static_cast<int>(shape), pairwise);
-      EXPECT_GE(pairwise, 1.75);  // each refinement clearly second order
+      EXPECT_GE(pairwise, pairwise_min);  // each refinement clearly of the order
     }
     std::printf("shape %d observed order (fit over %zu levels) %.3f\n", static_cast<int>(shape), levels.size(), order);
-    EXPECT_GE(order, 1.9);  // acceptance: second order of the max receptor error
+    EXPECT_GE(order, order_min);
   }
+}
+
+// Acceptance (issue 5): second order of the max receptor error, each refinement >= 1.75.
+void check_second_order(BlockCellShape shape, const std::vector<int>& levels) {
+  check_order(shape, levels, OversetOptions{}, 1.9, 1.75);
 }
 
 TEST(OversetAssembly, SecondOrderInterpolationHexahedra) { check_second_order(BlockCellShape::hexa, {10, 20, 40}); }
 TEST(OversetAssembly, SecondOrderInterpolationTetrahedra) { check_second_order(BlockCellShape::tetra, {8, 16, 32}); }
+
+// quadratic_least_squares: quadratic fields are interpolated exactly (reference: the field at the receptor
+// centres; tolerance 1e-10 of its scale, round-off of the 10x10 normal equations) wherever the quadratic
+// stencil is used, which on these boxes is every receptor.
+TEST(OversetAssembly, QuadraticStencilsAreExactForQuadraticFields) {
+  OversetOptions options;
+  options.interpolation = "quadratic_least_squares";
+  auto t = two_boxes(16, BlockCellShape::hexa);
+  OversetAssembly assembly(*t.composite, t.boundaries, options);
+  assembly.assemble();
+  const auto& s = assembly.statistics();
+  EXPECT_EQ(s.orphan_cells, 0);
+  EXPECT_EQ(s.quadratic_stencils, s.receptor_cells);
+  EXPECT_EQ(s.low_quality_stencils, 0);
+  const auto centres = t.composite->mesh().cell_centroids();
+  auto field = [](const Vec3& x) {
+    return 2.0 + 0.3 * x[0] - 0.7 * x[1] + 0.2 * x[2] + 1.5 * x[0] * x[0] - 0.8 * x[1] * x[1] + 0.6 * x[2] * x[2] +
+           0.9 * x[0] * x[1] - 0.4 * x[1] * x[2] + 0.5 * x[0] * x[2];
+  };
+  std::vector<double> values(centres.size());
+  for (std::size_t c = 0; c < values.size(); ++c) values[c] = field(centres[c]);
+  const auto roles = assembly.roles();
+  for (std::size_t c = 0; c < values.size(); ++c)
+    if (roles[c] == CellRole::receptor) values[c] = 1e30;
+  assembly.interpolate(values, 1);
+  double worst = 0.0;
+  for (std::size_t c = 0; c < values.size(); ++c)
+    if (roles[c] == CellRole::receptor) worst = std::max(worst, std::abs(values[c] - field(centres[c])));
+  EXPECT_LT(worst, 1e-10);
+  // The linear stencil is not: its error on the same field is O(h^2), far above round-off.
+  OversetAssembly linear(*t.composite, t.boundaries);
+  linear.assemble();
+  for (std::size_t c = 0; c < values.size(); ++c) values[c] = linear.roles()[c] == CellRole::receptor ? 1e30 : field(centres[c]);
+  linear.interpolate(values, 1);
+  double linear_worst = 0.0;
+  for (std::size_t c = 0; c < values.size(); ++c)
+    if (linear.roles()[c] == CellRole::receptor) linear_worst = std::max(linear_worst, std::abs(values[c] - field(centres[c])));
+  EXPECT_GT(linear_worst, 1e-5);
+}
+
+// quadratic_least_squares: third order (O(h^3) for an exact-for-quadratics fit) of the max receptor error
+// of the smooth field on hexahedra, n = 10, 20, 40. MEASURED: pairwise 2.78 and 2.67, fitted 2.73 (the
+// linear stencil on the same grids: 1.92); the max over receptors on three levels is not yet asymptotic, so
+// the bounds are 2.6 fitted and 2.5 per refinement: well above what any second-order stencil gives.
+TEST(OversetAssembly, ThirdOrderInterpolationWithQuadraticStencils) {
+  OversetOptions options;
+  options.interpolation = "quadratic_least_squares";
+  check_order(BlockCellShape::hexa, {10, 20, 40}, options, 2.6, 2.5);
+}
 
 TEST(OversetAssembly, ComponentOutsideBackgroundIsAnError) {
   auto t = two_boxes(8, BlockCellShape::hexa, {0.95, 0.5, 0.5});

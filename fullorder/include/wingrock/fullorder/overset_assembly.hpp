@@ -33,7 +33,10 @@
 //      step 5 repeats, so donors are field cells wherever the grids overlap enough.
 //   6. stencil: "least_squares" — a linear least-squares fit over the donor and its face neighbours that
 //      are valid donors, evaluated at the receptor centre: weights w_j with sum_j w_j u_j exact for linear
-//      fields (second order); "donor_cell" — the donor's value (first order; for comparison).
+//      fields (second order); "quadratic_least_squares" — a quadratic fit over the donor and two rings of
+//      face neighbours, exact for quadratic fields (third order; where it is not determined or its
+//      quality is below min_donor_quality the linear fit over the same cells is used, counted by
+//      quadratic_stencils); "donor_cell" — the donor's value (first order; for comparison).
 //      Donor quality = 1 / sum_j |w_j| (1 for a convex combination); a stencil below min_donor_quality
 //      falls back to the donor cell alone and is counted in low_quality_stencils.
 //   7. orphans: a receptor without a valid containing donor gets the nearest valid donor cell of an
@@ -114,6 +117,7 @@ struct OversetStatistics {
   std::vector<OrphanLocation> orphans;
   double min_donor_quality = 1.0;  // over all receptor stencils (1 / sum |w|)
   Index low_quality_stencils = 0;  // fell back to the donor cell (quality < min_donor_quality)
+  Index quadratic_stencils = 0;    // quadratic_least_squares: receptors whose stencil is the quadratic fit
   Index uncovered_cells = 0;       // covered cells made field again to give receptors a field donor (step 5)
   Index fringe_defects = 0;        // field cells with a hole as face neighbour (a wall hole no fringe covers)
   double assembly_seconds = 0.0;   // wall time of the last assemble()
