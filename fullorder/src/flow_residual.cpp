@@ -129,13 +129,13 @@ FlowResidual::FlowResidual(const Mesh& mesh, const Gas& gas, const FlowVector& f
 void FlowResidual::check_empty_faces() const {
   const Index ni = mesh_.num_interior_faces();
   const Vec3* axis = nullptr;
+  auto along_axis = [&](const Vec3& v) { return v[0] * (*axis)[0] + v[1] * (*axis)[1] + v[2] * (*axis)[2]; };
   for (std::size_t b = 0; b < empty_face_.size(); ++b) {
     if (!empty_face_[b]) continue;
     const Index f = ni + static_cast<Index>(b);
     const Vec3& n = unit_normal_[static_cast<std::size_t>(f)];
     if (!axis) axis = &n;
-    const double along = std::abs(n[0] * (*axis)[0] + n[1] * (*axis)[1] + n[2] * (*axis)[2]);
-    if (std::abs(along - 1.0) > 1e-9) {
+    if (std::abs(std::abs(along_axis(n)) - 1.0) > 1e-9) {
       const Vec3& x = mesh_.face_centroids()[static_cast<std::size_t>(f)];
       throw std::invalid_argument("patch '" + boundary_of_face(f).patch + "' is empty (2-D) but its face at (" +
                                   std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
@@ -147,19 +147,17 @@ void FlowResidual::check_empty_faces() const {
   // An extrusion along the axis: every other face parallel to it (so the two planes' faces of a cell cancel).
   for (Index f = 0; f < mesh_.num_faces(); ++f) {
     if (f >= ni && empty_face_[static_cast<std::size_t>(f - ni)]) continue;
-    const Vec3& n = unit_normal_[static_cast<std::size_t>(f)];
-    if (std::abs(n[0] * (*axis)[0] + n[1] * (*axis)[1] + n[2] * (*axis)[2]) > 1e-9) {
+    const double component = along_axis(unit_normal_[static_cast<std::size_t>(f)]);
+    if (std::abs(component) > 1e-9) {
       const Vec3& x = mesh_.face_centroids()[static_cast<std::size_t>(f)];
       throw std::invalid_argument("the mesh has empty (2-D) patches but is not an extrusion normal to them: the face at (" +
                                   std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
-                                  ") has a normal component " +
-                                  std::to_string(n[0] * (*axis)[0] + n[1] * (*axis)[1] + n[2] * (*axis)[2]) +
-                                  " along theirs (expected 0)");
+                                  ") has a normal component " + std::to_string(component) + " along theirs (expected 0)");
     }
   }
   const double speed = std::sqrt(free_stream_[1] * free_stream_[1] + free_stream_[2] * free_stream_[2] +
                                  free_stream_[3] * free_stream_[3]);
-  const double normal = free_stream_[1] * (*axis)[0] + free_stream_[2] * (*axis)[1] + free_stream_[3] * (*axis)[2];
+  const double normal = along_axis(Vec3{free_stream_[1], free_stream_[2], free_stream_[3]});
   if (std::abs(normal) > 1e-9 * std::max(speed, 1e-300))
     throw std::invalid_argument("empty (2-D) patches need a free stream in their plane, but it has velocity " +
                                 std::to_string(normal) + " m/s along their normal");

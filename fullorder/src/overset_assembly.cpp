@@ -390,6 +390,12 @@ void OversetAssembly::assemble() {
   // 6-7. Stencils and orphans.
   const bool quadratic = options_.interpolation == "quadratic_least_squares";
   const bool least_squares = options_.interpolation == "least_squares" || quadratic;
+  // Donor quality: 1 / sum |w| (1 for a convex combination), 0 for no stencil.
+  auto quality_of = [](const std::vector<double>& weights) {
+    double sum_abs = 0.0;
+    for (double v : weights) sum_abs += std::abs(v);
+    return weights.empty() ? 0.0 : 1.0 / sum_abs;
+  };
   DonorStencils st;
   auto valid = [&](Index d) {
     const CellRole r = roles[static_cast<std::size_t>(d)];
@@ -465,15 +471,11 @@ void OversetAssembly::assemble() {
           }
       }
     }
-    auto quality_of = [](const std::vector<double>& weights) {
-      double sum_abs = 0.0;
-      for (double v : weights) sum_abs += std::abs(v);
-      return weights.empty() ? 0.0 : 1.0 / sum_abs;
-    };
     std::vector<double> w;
     if (quadratic && !orphan) w = overset::quadratic_least_squares_weights(ref.cell_centroids(), points, p);
-    if (quadratic && !w.empty() && quality_of(w) >= options_.min_donor_quality) ++statistics_.quadratic_stencils;
-    else w = overset::linear_least_squares_weights(ref.cell_centroids(), points, p);  // (or the quadratic's fallback)
+    const bool quadratic_used = !w.empty() && quality_of(w) >= options_.min_donor_quality;
+    if (quadratic_used) ++statistics_.quadratic_stencils;
+    else w = overset::linear_least_squares_weights(ref.cell_centroids(), points, p);  // linear, or the quadratic's fallback
     double quality = quality_of(w);
     if (w.empty() || quality < options_.min_donor_quality) {
       if (!w.empty() || points.size() > 1) ++statistics_.low_quality_stencils;

@@ -268,14 +268,13 @@ PseudoTimeResult PseudoTimeSolver::solve(std::vector<FlowVector>& u,
           if (!accepted) report.reason = "the residual with the new eddy viscosity grew to " + std::to_string(next);
           turbulence_current = step.residual;
         }
-        const double after = next;
         if (accepted) {
           // Grow the CFL only while the residual falls and the linear solve reached its tolerance: a
           // larger step than the preconditioned Krylov solver can resolve only wastes iterations.
           const bool linear_converged = gmres.error() <= options_.gmres_tolerance;
           if (next < current && linear_converged) cfl = std::min(cfl * options_.cfl_growth, options_.cfl_max);
           else if (!linear_converged) cfl = std::max(cfl / std::sqrt(options_.cfl_growth), options_.cfl_start);
-          current = after;
+          current = next;
         }
       } catch (const std::domain_error& e) {
         accepted = false;
