@@ -1,6 +1,8 @@
 #include "wingrock/cfd_cross_check.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -135,6 +137,56 @@ json compare_with_rom(const json& cycles, const json& predictions, double onset_
              {"bracketed", bracketed && !below.empty() && !above.empty()}};
   return json{{"rows", rows}, {"onset", onset}, {"speed", speed},
               {"tolerances", {{"amplitude", tol.amplitude}, {"frequency", tol.frequency}}}};
+}
+
+std::string cross_check_headline(const json& cmp) {
+  auto fmt = [](double v, int digits) {
+    if (!std::isfinite(v)) return std::string("?");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*f", digits, v);
+    return std::string(b);
+  };
+  auto pct = [&](double rom, double cfd) { return (rom >= cfd ? "+" : "") + fmt(100.0 * (rom - cfd) / cfd, 1) + " %"; };
+  std::string out;
+  for (const json& r : cmp.value("rows", json::array())) {
+    const double a = get(r, "alpha_deg"), ca = get(r, "cfd_amplitude_deg"), cf = get(r, "cfd_frequency_hz");
+    const double ra = get(r, "rom_amplitude_deg"), rf = get(r, "rom_frequency_hz");
+    out += "  CFD alpha " + fmt(a, 1) + " deg: ";
+    if (std::isfinite(ca)) {
+      out += "limit cycle " + fmt(ca, 2) + " +- " + fmt(get(r, "cfd_amplitude_sigma_deg"), 2) + " deg, " + fmt(cf, 3) + " Hz";
+      out += std::isfinite(ra) ? "; ROM " + fmt(ra, 2) + " deg (" + pct(ra, ca) + "), " + fmt(rf, 3) + " Hz (" + pct(rf, cf) + ")"
+                               : "; ROM: no limit cycle";
+    } else {
+      out += "equilibrium " + r.value("cfd_equilibrium", std::string("?")) + " (" + r.value("cfd_verdict", std::string("?")) +
+             " over the released amplitudes)";
+      out += std::isfinite(ra) ? "; ROM limit cycle " + fmt(ra, 2) + " deg, " + fmt(rf, 3) + " Hz" : "; ROM: no limit cycle";
+    }
+    out += "\n";
+  }
+  const json on = cmp.value("onset", json::object());
+  auto alphas = [&](const char* key) {
+    std::string s;
+    for (const json& x : on.value(key, json::array()))
+      s += (s.empty() ? "" : ", ") + fmt(get(x, "alpha_deg"), 1) + " " + x.value("cfd_equilibrium", std::string("?"));
+    return s.empty() ? std::string("none") : s;
+  };
+  out += "  onset: ROM Hopf alpha " + fmt(get(on, "rom_onset_alpha_deg"), 2) + " deg; CFD below: " + alphas("cfd_below") +
+         "; above: " + alphas("cfd_above") + (on.value("bracketed", false) ? " -> bracketed" : " -> not bracketed") + "\n";
+  double lo = kNaN, hi = kNaN;
+  for (const json& sp : cmp.value("speed", json::array())) {
+    const double v = get(sp, "ratio_per_simulated_second");
+    if (!std::isfinite(v)) continue;
+    lo = std::isfinite(lo) ? std::min(lo, v) : v;
+    hi = std::isfinite(hi) ? std::max(hi, v) : v;
+  }
+  if (std::isfinite(lo)) {
+    char b[160];
+    std::snprintf(b, sizeof b, "  speed: the ROM release is %.2g to %.2g times faster than the CFD per simulated second\n", lo, hi);
+    out += b;
+  } else if (!cmp.value("rows", json::array()).empty()) {
+    out += "  speed: no ratio (the store's releases carry no compute time, or no ROM release matches one)\n";
+  }
+  return out;
 }
 
 const char* const kGrowthPlotScript = R"PY(

@@ -17,6 +17,8 @@
 //
 // Every number is computed from the records; nothing is looked up.
 
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "wingrock/datasets/campaign.hpp"
@@ -44,6 +46,10 @@ struct CrossCheckTolerances {
 // CFD run's compute_seconds against the ROM's, per simulated second.
 nlohmann::json compare_with_rom(const nlohmann::json& cycles, const nlohmann::json& predictions, double onset_alpha_deg,
                                 const CrossCheckTolerances& tolerances = {});
+
+// The comparison in a few lines for the terminal: per CFD alpha its verdict and cycle beside the ROM's
+// (relative errors), the onset bracket, and the range of the speed ratios.
+std::string cross_check_headline(const nlohmann::json& comparison);
 
 // A matplotlib script: growth per cycle against amplitude per alpha (CFD pairs, the fit's zero with its
 // sigma, the ROM cycle amplitude); argv: cross_check.json, output PNG.

@@ -26,6 +26,9 @@ OptionTable make_table() {
   t.declare(option_spec("identify.family", T::choice, std::string("lag"), "",
                 "model family fitted with covariance and used for bifurcation and predictions", {},
                 {"lag", "derivative", "polynomial"}));
+  t.declare(option_spec("identify.fit_free_records", T::boolean, false, "",
+                "fit the store's free-to-roll records too; by default they are held out (evaluated with the "
+                "fitted model, not fitted) so that the cross-check against the coupled CFD releases is independent"));
   t.declare(option_spec("bifurcate.from", T::number, 15.0, "deg", "start of the alpha range", in_range(-90, 90)));
   t.declare(option_spec("bifurcate.to", T::number, 35.0, "deg", "end of the alpha range (> from)", in_range(-90, 90)));
   t.declare(option_spec("bifurcate.amplitude_alpha", T::number, 30.0, "deg",
@@ -107,6 +110,7 @@ PipelineSettings load_pipeline_file(const std::string& path, const std::string& 
   if (has_store) s.store = resolve(base, r.string("input.store"));
   if (has_campaign) s.campaign = resolve(base, r.string("input.campaign"));
   s.family = r.string("identify.family");
+  s.fit_free = r.boolean("identify.fit_free_records");
   s.from_deg = r.number("bifurcate.from");
   s.to_deg = r.number("bifurcate.to");
   if (!(s.to_deg > s.from_deg))

@@ -21,6 +21,7 @@ struct PipelineSettings {
   std::string store;             // input.store, resolved against the pipeline file's folder
   std::string campaign;          // input.campaign (a campaign file run first), resolved likewise; or empty
   std::string family = "lag";    // identify.family
+  bool fit_free = false;         // identify.fit_free_records: fit the store's free releases too
   double from_deg = 15.0, to_deg = 35.0;  // bifurcate.from / bifurcate.to
   double amplitude_alpha_deg = 30.0;      // bifurcate.amplitude_alpha: cycle amplitude +- sigma there
   bool cycles = true;                     // bifurcate.cycles

@@ -1,5 +1,6 @@
 #include "wingrock/pipeline_uncertainty.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -23,6 +24,12 @@ double number_of(const toml::node* n) {
   if (!n) return kNaN;
   if (auto v = n->value<double>()) return *v;
   return kNaN;
+}
+
+// A bound of the search interval: a number (inf/nan as TOML writes them); `none` when absent or nan.
+double bound_of(const toml::node* n, double none) {
+  const double v = number_of(n);
+  return std::isnan(v) ? none : v;
 }
 
 std::unique_ptr<dynamics::RigSystem> system_from_text(const std::string& text) {
@@ -77,6 +84,8 @@ FitCovariance read_fit_covariance(const std::string& text, const std::string& so
     const toml::array* values = (*g)["value"].as_array();
     const toml::array* stds = (*g)["std"].as_array();
     const toml::array* c = (*g)["covariance"].as_array();
+    const toml::array* lower = (*g)["lower"].as_array();
+    const toml::array* upper = (*g)["upper"].as_array();
     if (!names || !values || !stds || !c || c->size() != names->size())
       throw std::runtime_error(source + ": fit.groups[" + std::to_string(gi) + "] (alpha " + format_number(alpha) +
                                " deg): no covariance");
@@ -89,6 +98,8 @@ FitCovariance read_fit_covariance(const std::string& text, const std::string& so
       p.name = (*names)[static_cast<std::size_t>(i)].value_or(std::string());
       p.value = number_of(values->get(static_cast<std::size_t>(i)));
       p.std = number_of(stds->get(static_cast<std::size_t>(i)));
+      if (lower && lower->size() == names->size()) p.lower = bound_of(lower->get(static_cast<std::size_t>(i)), p.lower);
+      if (upper && upper->size() == names->size()) p.upper = bound_of(upper->get(static_cast<std::size_t>(i)), p.upper);
       cov.parameters.push_back(p);
       const toml::array* row = (*c)[static_cast<std::size_t>(i)].as_array();
       for (int j = 0; j < k; ++j) {
@@ -245,13 +256,17 @@ UncertaintyResult propagate_uncertainty(const std::string& text, const std::stri
   Eigen::VectorXd gh = Eigen::VectorXd::Zero(n), ga = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) {
     const double s = cov.parameters[static_cast<std::size_t>(i)].std;
+    const FitParameter& p = cov.parameters[static_cast<std::size_t>(i)];
     const double h = o.fd_relative_step * (std::isfinite(s) && s > 0 ? s : 1e-6 * (1.0 + std::abs(theta[i])));
+    // Central where both sides are inside the search box, one-sided at a bound.
     Eigen::VectorXd up = theta, down = theta;
-    up[i] += h;
-    down[i] -= h;
+    up[i] = std::min(theta[i] + h, p.upper);
+    down[i] = std::max(theta[i] - h, p.lower);
+    const double span = up[i] - down[i];
+    if (!(span > 0)) continue;  // a box of zero width: the parameter cannot move
     const auto fu = evaluate(up, with_amplitude), fd = evaluate(down, with_amplitude);
-    gh[i] = (fu.first - fd.first) / (2 * h);
-    ga[i] = with_amplitude ? (fu.second - fd.second) / (2 * h) : 0.0;
+    gh[i] = (fu.first - fd.first) / span;
+    ga[i] = with_amplitude ? (fu.second - fd.second) / span : 0.0;
     r.hopf_gradient[static_cast<std::size_t>(i)] = gh[i];
     r.amplitude_gradient[static_cast<std::size_t>(i)] = ga[i];
   }
@@ -266,7 +281,16 @@ UncertaintyResult propagate_uncertainty(const std::string& text, const std::stri
     for (int k = 0; k < o.monte_carlo; ++k) {
       Eigen::VectorXd z(n);
       for (int i = 0; i < n; ++i) z[i] = normal(rng);
-      const auto f = evaluate(theta + l * z, with_amplitude);
+      Eigen::VectorXd sample = theta + l * z;
+      bool projected = false;
+      for (int i = 0; i < n; ++i) {
+        const FitParameter& p = cov.parameters[static_cast<std::size_t>(i)];
+        const double v = std::clamp(sample[i], p.lower, p.upper);
+        projected = projected || v != sample[i];
+        sample[i] = v;
+      }
+      r.mc_projected += projected ? 1 : 0;
+      const auto f = evaluate(sample, with_amplitude);
       r.mc_hopf.push_back(f.first);
       r.mc_amplitude.push_back(f.second);
     }

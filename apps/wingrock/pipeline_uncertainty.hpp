@@ -1,14 +1,18 @@
 #pragma once
 // Uncertainty of the bifurcation results from the identified parameters' covariance.
 // Linearised propagation: g_k = d(result)/d(theta_k) by central differences (step = fd_relative_step x the
-// standard error of theta_k), sigma^2 = g^T Sigma g with Sigma the fit covariance (block-diagonal: the
-// alpha groups are fitted independently). A Monte-Carlo sample theta ~ N(theta_hat, Sigma) checks it.
+// standard error of theta_k; one-sided at a bound of the fit's search interval), sigma^2 = g^T Sigma g with
+// Sigma the fit covariance (block-diagonal: the alpha groups are fitted independently). A Monte-Carlo
+// sample checks it: theta = P(theta_hat + L z), z ~ N(0, I), L L^T = Sigma, P the projection onto the
+// search box — the sampling distribution of a bound-constrained least-squares estimate, which is the
+// unconstrained one projected onto the box (a parameter on its bound puts about half its samples there).
 // Results: the Hopf alpha of the equilibrium branch through phi = 0 (first sign change - to + of the real
 // part of a complex eigenvalue pair, scanned then bisected to 1e-10 deg), and the limit-cycle amplitude at
 // a given alpha (release from phi0, rtol 1e-10 BDF, attractor classification of dynamics/time_integration).
 // Parameters are the [fit.groups] entries of the model file written by `wingrock identify`; supported
 // families: lag (tau1_s, tau2_s, Clp, cl_st[<phi>]) — other families give no uncertainty (a message says so).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,6 +27,9 @@ struct FitParameter {
   double alpha_deg = 0.0;
   std::string name;         // as in [fit.groups] parameters
   double value = 0.0, std = 0.0;
+  // The fit's search interval ([fit.groups] lower/upper; +-inf when not written): perturbed sets stay in
+  // it, since the model reader refuses values outside (a lag time below 0).
+  double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
 };
 
 struct FitCovariance {
@@ -59,6 +66,7 @@ struct UncertaintyResult {
   double amplitude_deg = 0.0, amplitude_sigma_deg = 0.0;
   std::vector<double> amplitude_gradient;
   int mc_samples = 0;
+  int mc_projected = 0;                       // samples with at least one parameter moved onto a bound
   double mc_hopf_mean = 0.0, mc_hopf_std = 0.0, mc_amplitude_mean = 0.0, mc_amplitude_std = 0.0;
   std::vector<double> mc_hopf, mc_amplitude;
 };

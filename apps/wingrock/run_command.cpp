@@ -1,5 +1,6 @@
 #include "wingrock/run_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -246,11 +247,17 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
   }));
 
   // 2. identification
-  const std::string fp_id = Fingerprint().add("identify").add(version).add(fp_der).add(p.family).hex();
+  // The free releases are what the ROM is checked against: held out of the fit unless asked for.
+  const bool hold_free = !p.fit_free && std::any_of(campaign.records.begin(), campaign.records.end(), [](const auto& r) {
+    return r.kind == datasets::RecordKind::free;
+  });
+  const std::string fp_id =
+      Fingerprint().add("identify").add(version).add(fp_der).add(p.family).add(hold_free ? "hold free" : "").hex();
   stages.push_back(run_stage("identify", root, fp_id, rs.force, p.resolved_toml, ctx, [&](const fs::path& dir) {
     IdentifySettings s;
     s.campaign = store;
     s.model = p.family;
+    if (hold_free) s.holdout = {"kind=free"};
     s.out = (dir / "model.toml").string();
     s.json = (dir / "identify.json").string();
     check(run_identify(s, sub), "identify");
@@ -292,7 +299,8 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
       u["hopf_gradient"] = r.hopf_gradient;
       u["amplitude_gradient"] = r.amplitude_gradient;
       u["monte_carlo"] = {{"samples", r.mc_samples}, {"hopf_mean_deg", r.mc_hopf_mean}, {"hopf_std_deg", r.mc_hopf_std},
-                          {"amplitude_mean_deg", r.mc_amplitude_mean}, {"amplitude_std_deg", r.mc_amplitude_std}};
+                          {"amplitude_mean_deg", r.mc_amplitude_mean}, {"amplitude_std_deg", r.mc_amplitude_std},
+                          {"projected_onto_bounds", r.mc_projected}};
       u["method"] = "linearised: central differences, step " + format_number(p.fd_relative_step) +
                     " standard errors; sigma^2 = g^T Sigma g";
     } catch (const std::exception& e) {
@@ -367,8 +375,16 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
                            {"attractor", s.value("attractor", std::string("?"))}});
   }
   // The CFD limit cycles from the releases' growth per cycle, against the ROM's settled attractors.
+  // The ROM onset: the uncertainty stage's Hopf alpha (the first loss of stability of the equilibrium through
+  // phi = 0); when that stage failed, the lowest Hopf point of an equilibrium branch of the diagram.
+  double onset = jnum(uncertainty, "hopf_alpha_deg");
+  if (!std::isfinite(onset))
+    for (const auto& sp : bif_summary.value("special_points", json::array()))
+      if (sp.value("type", std::string()) == "hopf" && sp.value("branch_kind", std::string()) == "equilibrium" &&
+          (!std::isfinite(onset) || jnum(sp, "alpha") < onset))
+        onset = jnum(sp, "alpha");
   json cross{{"cycles", cfd_limit_cycles(campaign)}};
-  cross["comparison"] = compare_with_rom(cross["cycles"], predictions, jnum(uncertainty, "hopf_alpha_deg"));
+  cross["comparison"] = compare_with_rom(cross["cycles"], predictions, onset);
   write_text_atomically(root / "cross_check.json", dump_json(cross));
   if (p.plots && !cross["cycles"].empty()) {
     write_text_atomically(root / "cfd_growth.py", kGrowthPlotScript);
@@ -455,6 +471,7 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
           << " deg; cycle amplitude at alpha " << format_number(p.amplitude_alpha_deg) << " = "
           << format_number(summary["amplitude_deg"].is_number() ? summary["amplitude_deg"].get<double>() : kNaN) << " +- "
           << format_number(summary["amplitude_sigma_deg"].is_number() ? summary["amplitude_sigma_deg"].get<double>() : kNaN) << " deg\n";
+  ctx.out << cross_check_headline(cross["comparison"]);
   ctx.out << "  report " << (root / "report.html").string() << " (" << report.figures_embedded << " figures embedded, "
           << report.figures_missing << " missing)\n";
   return kExitSuccess;

@@ -16,7 +16,7 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kRelativeMatch = 1e-9;
 
 const char* kAcceptedForms =
-    "NAME (a record name), frequency_hz=F, amplitude_deg=A, alpha_deg=A or every=N";
+    "NAME (a record name), frequency_hz=F, amplitude_deg=A, alpha_deg=A, every=N or kind=static|forced|rotary|free";
 
 bool same_alpha(double a, double b) { return std::abs(a - b) * kDegPerRad <= kAlphaMatchToleranceDeg; }
 
@@ -86,6 +86,11 @@ HoldoutSpec parse_holdout_spec(std::string_view text) {
       throw SelectionError("hold-out '" + spec.text +
                            "': every=N needs an integer N >= 2 (every N-th dynamic record of each alpha group)");
     spec.every = n;
+  } else if (key == "kind") {
+    spec.kind = HoldoutSpec::Kind::record_kind;
+    const auto k = datasets::parse_record_kind(value);
+    if (!k) throw SelectionError("hold-out '" + spec.text + "': expected kind=static, forced, rotary or free");
+    spec.record_kind = *k;
   } else {
     throw SelectionError("unknown hold-out specification '" + spec.text + "' (expected " + kAcceptedForms + ")");
   }
@@ -187,6 +192,9 @@ RecordSelection select_records(std::span<const datasets::Record> records, const 
           case HoldoutSpec::Kind::every:
             if (is_dynamic(r) && ++dynamic_rank % static_cast<std::size_t>(spec.every) == 0) hold(i);
             break;
+          case HoldoutSpec::Kind::record_kind:
+            if (r.kind == spec.record_kind) hold(i);
+            break;
         }
       }
     }
@@ -197,7 +205,7 @@ RecordSelection select_records(std::span<const datasets::Record> records, const 
         throw SelectionError("hold-out '" + spec.text + "': " +
                              (exists ? std::string("that record is not used by this fit (another kind or alpha)")
                                      : std::string("no record of that name in the campaign (a NAME spec, or one of "
-                                                   "frequency_hz=F, amplitude_deg=A, alpha_deg=A, every=N)")));
+                                                   "frequency_hz=F, amplitude_deg=A, alpha_deg=A, every=N, kind=K)")));
       }
       case HoldoutSpec::Kind::frequency:
       case HoldoutSpec::Kind::amplitude: {
@@ -223,6 +231,9 @@ RecordSelection select_records(std::span<const datasets::Record> records, const 
       case HoldoutSpec::Kind::every:
         throw SelectionError("hold-out '" + spec.text + "': no alpha group has " + std::to_string(spec.every) +
                              " or more dynamic records");
+      case HoldoutSpec::Kind::record_kind:
+        throw SelectionError("hold-out '" + spec.text + "': the selection has no " +
+                             std::string(datasets::to_string(spec.record_kind)) + " records");
     }
   }
 

@@ -1,7 +1,8 @@
 // wingrock run: the pipeline on the synthetic 80-deg campaign (examples/campaigns/delta80-synthetic, made
 // from examples/models/delta80-lag.toml by scripts/synthetic_campaign.py: that model is the independent
 // reference), stage caching, bad pipeline files naming the key, every figure embedded in report.html, the
-// generated docs/pipeline-file.md, and the linearised sigma against a Monte-Carlo sample.
+// generated docs/pipeline-file.md, the linearised sigma against a Monte-Carlo sample, and a parameter on
+// its bound kept inside its search box.
 
 #include <cmath>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include "cli_test_support.hpp"
 #include "wingrock/pipeline_file.hpp"
@@ -198,6 +200,19 @@ TEST(RunCommand, CrossCheckAgainstTheStoresFreeReleases) {
   EXPECT_LT(rows[1]["amplitude_error"].get<double>(), 0.03);  // MEASURED 0.8 %
   EXPECT_TRUE(s["cfd_cross_check"]["onset"]["bracketed"].get<bool>());
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "cfd_growth.png"));
+  // The releases are the check, not the data: held out of the fit by default, and evaluated with the model.
+  const nlohmann::json fit = read_json(dir.path() / "out" / "stages" / "identify" / "identify.json");
+  int free_records = 0;
+  for (const auto& rec : fit["records"])
+    if (rec["kind"] == "free") {
+      ++free_records;
+      EXPECT_TRUE(rec["holdout"].get<bool>()) << rec;
+    }
+  EXPECT_EQ(free_records, 4);
+  EXPECT_TRUE(fit["holdout_nrmse"].is_number());
+  // The terminal headline: the onset bracket, and no speed ratio (the generated releases carry no cost).
+  EXPECT_NE(r.out.find("-> bracketed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("speed: no ratio"), std::string::npos) << r.out;
 }
 
 // Linearised sigma (central differences, g^T Sigma g) against a Monte-Carlo sample of the covariance.
@@ -218,6 +233,44 @@ TEST(PipelineUncertainty, LinearisedSigmaMatchesMonteCarlo) {
   // leaving room for the curvature the linearisation ignores. Mean within 3 sigma/sqrt(80) + the same.
   EXPECT_NEAR(u.mc_hopf_std / u.hopf_sigma_deg, 1.0, 0.35);
   EXPECT_NEAR(u.mc_hopf_mean, u.hopf_deg, 3 * u.hopf_sigma_deg / std::sqrt(80.0) + 0.35 * u.hopf_sigma_deg);
+}
+
+// A parameter fitted onto its bound (the coarse CFD campaign's alpha-30 lag time tau2 = 0): every perturbed
+// set stays in the search box (the model reader refuses a negative lag time), the central difference turns
+// one-sided there, and a sample centred on the bound projects about half its draws onto it.
+TEST(PipelineUncertainty, ParameterOnItsBoundStaysInTheBox) {
+  TempDir dir("run_mc_bound");
+  const std::string store = import_store(dir);
+  RunResult r = run({"identify", store, "--model", "lag", "--out", dir / "lag.toml", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string fitted = file_text(dir / "lag.toml");
+  const auto cov = wingrock::cli::read_fit_covariance(fitted, dir / "lag.toml");
+  std::size_t k = 0;
+  while (k < cov.parameters.size() && !(cov.parameters[k].group == 0 && cov.parameters[k].name == "tau2_s")) ++k;
+  ASSERT_LT(k, cov.parameters.size());
+  ASSERT_EQ(cov.parameters[k].lower, 0.0);
+  Eigen::VectorXd theta(static_cast<Eigen::Index>(cov.parameters.size()));
+  for (std::size_t i = 0; i < cov.parameters.size(); ++i) theta[static_cast<Eigen::Index>(i)] = cov.parameters[i].value;
+  theta[static_cast<Eigen::Index>(k)] = 0.0;
+  toml::table t = toml::parse(wingrock::cli::model_with_parameters(fitted, cov, theta));
+  *t["fit"]["groups"][0]["value"][k].as_floating_point() = 0.0;  // group 0's parameters come first
+  std::ostringstream on_bound;
+  on_bound << t;
+  wingrock::cli::UncertaintyOptions o;
+  o.from_deg = 20.0;
+  o.to_deg = 30.0;
+  o.amplitude_alpha_deg = std::nan("");
+  o.monte_carlo = 40;
+  o.seed = 3;
+  const auto u = wingrock::cli::propagate_uncertainty(on_bound.str(), "on_bound.toml", o);
+  EXPECT_TRUE(std::isfinite(u.hopf_deg));
+  EXPECT_TRUE(std::isfinite(u.hopf_sigma_deg));
+  EXPECT_TRUE(std::isfinite(u.hopf_gradient[k]));
+  // Binomial(40, 1/2) for the one parameter on its bound (the others lie many sigma inside their boxes):
+  // 20 +- 3.2; 8..32 is +-3.8 standard deviations.
+  EXPECT_GE(u.mc_projected, 8);
+  EXPECT_LE(u.mc_projected, 32);
+  EXPECT_EQ(std::count_if(u.mc_hopf.begin(), u.mc_hopf.end(), [](double h) { return std::isfinite(h); }), 40);
 }
 
 }  // namespace

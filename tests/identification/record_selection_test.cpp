@@ -86,6 +86,9 @@ TEST(RecordSelection, HoldOutForms) {
   // every=2: the 2nd, 4th ... dynamic record of each group (20 deg: f20_1, f20_2, free20, f20_3).
   EXPECT_EQ(held({"every=2"}), (std::vector<std::size_t>{2, 4, 8}));
   EXPECT_EQ(held({"every=3", "s20"}), (std::vector<std::size_t>{0, 3}));
+  // kind=K: every record of that kind (the one free release; the static points of both groups).
+  EXPECT_EQ(held({"kind=free"}), (std::vector<std::size_t>{3}));
+  EXPECT_EQ(held({"kind=static"}), (std::vector<std::size_t>{0, 6}));
   const RecordSelection s = [&] {
     SelectionOptions o;
     o.holdout = {"alpha_deg=25"};
@@ -103,7 +106,8 @@ TEST(RecordSelection, HoldOutErrors) {
   };
   std::string e = error("speed=3");
   EXPECT_NE(e.find("unknown hold-out specification 'speed=3'"), std::string::npos) << e;
-  EXPECT_NE(e.find("frequency_hz=F, amplitude_deg=A, alpha_deg=A or every=N"), std::string::npos) << e;
+  EXPECT_NE(e.find("frequency_hz=F, amplitude_deg=A, alpha_deg=A, every=N or kind=static|forced|rotary|free"),
+            std::string::npos) << e;
   EXPECT_NE(error("no such record!").find("unknown hold-out specification"), std::string::npos);
   e = error("nosuch");
   EXPECT_NE(e.find("no record of that name"), std::string::npos) << e;
@@ -118,6 +122,8 @@ TEST(RecordSelection, HoldOutErrors) {
   EXPECT_NE(error("every=x").find("N >= 2"), std::string::npos);
   EXPECT_NE(error("frequency_hz=abc").find("not a finite number"), std::string::npos);
   EXPECT_NE(error("every=9").find("no alpha group has 9"), std::string::npos);
+  EXPECT_NE(error("kind=steady").find("expected kind=static, forced, rotary or free"), std::string::npos);
+  EXPECT_NE(error("kind=rotary").find("the selection has no rotary records"), std::string::npos);  // rotary: not fitted
   // Holding out everything leaves nothing to fit.
   SelectionOptions all;
   all.holdout = {"alpha_deg=20", "alpha_deg=25"};

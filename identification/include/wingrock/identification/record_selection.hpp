@@ -13,6 +13,8 @@
 //                      interpolated in alpha from the other groups)
 //   every=N            every N-th dynamic (forced or free) record of each group, in campaign order
 //                      (the N-th, 2N-th, ...; N >= 2)
+//   kind=K             every record of kind K (static, forced, rotary, free): kind=free keeps a CFD
+//                      campaign's coupled free-to-roll releases an independent check of the model
 // A specification that selects nothing is an error, so typing mistakes do not pass silently.
 
 #include <cstddef>
@@ -37,12 +39,13 @@ class SelectionError : public std::invalid_argument {
 };
 
 struct HoldoutSpec {
-  enum class Kind { record, frequency, amplitude, alpha, every };
+  enum class Kind { record, frequency, amplitude, alpha, every, record_kind };
   Kind kind = Kind::record;
   std::string text;    // as given
   std::string record;  // Kind::record
   double value = 0.0;  // frequency (Hz), amplitude (rad) or alpha (rad)
   int every = 0;       // Kind::every, >= 2
+  datasets::RecordKind record_kind = datasets::RecordKind::free;  // Kind::record_kind
 };
 
 // Throws SelectionError naming the specification and the accepted forms when it is not one of them.
