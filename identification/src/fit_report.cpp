@@ -90,9 +90,11 @@ void append_identifiability_warnings(AlphaFit& fit, const IdentifiabilityOptions
       continue;
     }
     if (std::isnan(p.estimate.std)) continue;
-    if (p.estimate.relative_std() > options.max_relative_std) {
-      std::snprintf(buffer, sizeof buffer, "parameter %s is poorly determined (standard error %.0f %% of its value)",
-                    p.name.c_str(), 100.0 * p.estimate.relative_std());
+    const bool by_scale = p.scale > std::abs(p.estimate.value);
+    const double relative = p.estimate.std / (by_scale ? p.scale : std::abs(p.estimate.value));
+    if (relative > options.max_relative_std) {
+      std::snprintf(buffer, sizeof buffer, "parameter %s is poorly determined (standard error %.0f %% of %s)",
+                    p.name.c_str(), 100.0 * relative, by_scale ? "its table's largest magnitude" : "its value");
       fit.warnings.push_back(prefix + buffer);
     }
   }

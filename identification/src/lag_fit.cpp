@@ -663,9 +663,12 @@ GroupOutcome fit_group(const Group& group, const std::vector<double>& grid, cons
       lows.push_back(-std::numeric_limits<double>::infinity());
       highs.push_back(std::numeric_limits<double>::infinity());
     }
+  double table_scale = 0.0;
+  for (std::size_t j = 0; options.fit_static && j < ng; ++j) table_scale = std::max(table_scale, std::abs(table[j]));
   for (std::size_t i = 0; i < listed; ++i) {
     ParameterEstimate p;
     p.name = names[i];
+    if (i >= 3) p.scale = table_scale;  // the static table's entries
     p.estimate.value = values[i];
     p.estimate.std = have_covariance ? std::sqrt(std::max(0.0, covariance(i, i))) : kNaN;
     p.lower = lows[i];

@@ -63,6 +63,28 @@ TEST(Identifiability, FlagsCorrelatedAndPoorlyDeterminedParameters) {
   EXPECT_NE(correlated.warnings[1].find("not separable"), std::string::npos);
   EXPECT_NE(correlated.warnings[1].find("alpha 25 deg"), std::string::npos);
 
+  // A table entry ~0 by symmetry (Cl_st(0) = 1e-5 +- 1.5e-5 in a table reaching 0.05): judged against the
+  // table's scale it is well determined (0.03 %); without a scale it would be 150 % of its value.
+  AlphaFit table = two_parameter_fit(0.3, 0.01);
+  ParameterEstimate entry;
+  entry.name = "cl_st[0]";
+  entry.estimate = {1e-5, 1.5e-5};
+  table.parameters.push_back(entry);
+  table.correlation = Eigen::Matrix3d::Identity();
+  AlphaFit unscaled = table;
+  table.parameters.back().scale = 0.05;
+  append_identifiability_warnings(table);
+  EXPECT_TRUE(table.warnings.empty()) << table.warnings.front();
+  append_identifiability_warnings(unscaled);
+  ASSERT_EQ(unscaled.warnings.size(), 1u);
+  EXPECT_NE(unscaled.warnings[0].find("cl_st[0] is poorly determined (standard error 150 % of its value)"), std::string::npos);
+  // A scaled entry that is poorly determined says against what.
+  table.parameters.back().estimate.std = 0.02;
+  table.warnings.clear();
+  append_identifiability_warnings(table);
+  ASSERT_EQ(table.warnings.size(), 1u);
+  EXPECT_NE(table.warnings[0].find("40 % of its table's largest magnitude"), std::string::npos) << table.warnings[0];
+
   AlphaFit singular = two_parameter_fit(0.0, 0.01);
   singular.correlation.resize(0, 0);
   append_identifiability_warnings(singular);

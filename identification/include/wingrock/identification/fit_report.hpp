@@ -27,6 +27,10 @@ struct ParameterEstimate {
   double lower = -std::numeric_limits<double>::infinity();  // bounds used by the fit
   double upper = std::numeric_limits<double>::infinity();
   bool at_bound = false;  // converged onto a bound: its standard error is not meaningful
+  // What the standard error is judged against when it exceeds |value| (0: |value| alone). A table entry
+  // that is ~0 by symmetry (Cl_st at phi = 0) is judged against its table's largest magnitude, so an
+  // entry known to 1e-5 is not called poorly determined because it is itself ~1e-5.
+  double scale = 0.0;
 };
 
 struct RecordResidual {
