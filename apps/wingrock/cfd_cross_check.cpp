@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "wingrock/identification/free_roll_growth.hpp"
 
 namespace wingrock::cli {
@@ -26,7 +28,22 @@ double get(const json& j, const char* key) { return j.contains(key) && j[key].is
 
 }  // namespace
 
-double release_angle_deg(const datasets::Record& r) { return std::round(r.column("phi").front() * kDegPerRad * 1e6) / 1e6; }
+double release_angle_deg(const datasets::Record& r) {
+  // A wingrock run stores its resolved case: the free-roll node's theta0_deg is the release angle itself
+  // (the history starts one time step after the release).
+  if (!r.provenance.case_toml.empty()) {
+    try {
+      const toml::table t = toml::parse(std::string_view(r.provenance.case_toml), std::string_view("<case>"));
+      if (const toml::table* motion = t["motion"].as_table())
+        for (const auto& [name, node] : *motion)
+          if (const toml::table* m = node.as_table(); m && (*m)["law"].value_or(std::string()) == "free_roll")
+            if (const auto theta0 = (*m)["theta0_deg"].value<double>()) return *theta0;
+    } catch (const toml::parse_error&) {
+      // not a readable case: fall back to the history
+    }
+  }
+  return std::round(r.column("phi").front() * kDegPerRad * 1e6) / 1e6;
+}
 
 json cfd_limit_cycles(const datasets::Campaign& store) {
   // alpha (deg, rounded to 1e-6) -> the pairs of its releases, in store order.

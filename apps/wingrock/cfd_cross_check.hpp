@@ -25,8 +25,10 @@
 
 namespace wingrock::cli {
 
-// The release angle of a free record: its first phi in deg, rounded to 1e-6 deg (the CSV's printing noise
-// off, so the ROM release at the same condition matches it and has a readable name).
+// The release angle of a free record (deg): for a wingrock run the free-roll node's theta0_deg of the case
+// file stored with it (its history starts one step after the release); otherwise its first phi, rounded to
+// 1e-6 deg (the CSV's printing noise off, so the ROM release at the same condition matches it and has a
+// readable name).
 double release_angle_deg(const datasets::Record& free_record);
 
 // Per alpha (records within 1e-6 deg) of the store's free records with at least one growth pair.

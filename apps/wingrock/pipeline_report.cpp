@@ -130,7 +130,12 @@ ReportOutput write_report(const ReportInput& in, const std::filesystem::path& ht
     h << "<h3>Limit cycles: ROM vs the coupled-CFD releases</h3>\n<p>Each alpha's CFD releases are reduced together: the "
          "growth per cycle against amplitude from their extrema, fitted by a polynomial whose zero is the CFD limit cycle "
          "(sigma from the fit); the sign at the smallest amplitude says whether the equilibrium decays or grows. The ROM "
-         "cycle is the settled attractor of the ROM released at the same conditions. Tolerances: amplitude "
+         "cycle is the settled attractor of the ROM released at the same conditions. "
+      << (in.free_records_held_out ? "The releases were held out of the identification: the ROM was fitted to the static and "
+                                     "forced records only, so this is an independent check. "
+                                   : "The releases were fitted with the other records (identify.fit_free_records), so "
+                                     "this check is not independent. ")
+      << "Tolerances: amplitude "
       << num(cmp["tolerances"], "amplitude") << ", frequency " << num(cmp["tolerances"], "frequency") << " (relative).</p>\n";
     h << "<table><tr><th>alpha (deg)</th><th>CFD verdict</th><th>equilibrium</th><th>CFD amplitude (deg)</th><th>&plusmn;</th>"
          "<th>CFD frequency (Hz)</th><th>ROM amplitude (deg)</th><th>ROM frequency (Hz)</th><th>amplitude error</th>"

@@ -26,6 +26,7 @@ struct ReportInput {
   std::string campaign_source, campaign_citation, family;
   nlohmann::json uncertainty, hopf_points, predictions, cfd_free;
   nlohmann::json cross_check;  // {cycles, comparison}: cfd_cross_check.hpp
+  bool free_records_held_out = false;  // the identify stage did not fit the store's free records
   std::vector<ReportStage> stages;
   std::string reference_file, reference_text;  // empty = no reference data
   std::vector<ReportFigure> figures;

@@ -410,6 +410,7 @@ int run_run(const RunSettings& rs, const CommandContext& ctx) {
   in.predictions = predictions;
   in.cfd_free = cfd;
   in.cross_check = cross;
+  in.free_records_held_out = hold_free;
   for (const auto& s : stages) in.stages.push_back({s.name, s.cached ? "cached" : "ran", s.fingerprint});
   if (!p.reference.empty()) {
     if (!fs::exists(p.reference)) throw UsageError(p.source + ": key 'reference.file': file '" + p.reference + "' not found");

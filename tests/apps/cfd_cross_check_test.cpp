@@ -126,3 +126,15 @@ TEST(CfdCrossCheck, ComparisonWithTheRomGivesErrorsAndTheOnsetBracket) {
   EXPECT_FALSE(tight["rows"][1]["amplitude_within"].get<bool>());
   EXPECT_FALSE(tight["rows"][1]["frequency_within"].get<bool>());
 }
+
+// The release angle: a wingrock run's stored case names it (theta0_deg of its free-roll node), which the
+// history, starting one step after the release, does not; other records give their first phi.
+TEST(CfdCrossCheck, ReleaseAngleFromTheStoredCaseElseTheHistory) {
+  ds::Record r = free_record("free_a20_p5", 20.0, {0.0055, 0.011}, {4.938104 * kDeg, 4.75 * kDeg});
+  EXPECT_NEAR(wingrock::cli::release_angle_deg(r), 4.938104, 1e-9);
+  r.provenance.case_toml = "[motion.wing]\nlaw = 'free_roll'\ntheta0_deg = 5.0\ninertia_kg_m2 = 0.044\n"
+                           "[motion.flap]\nlaw = 'fixed'\ntheta0_deg = 2.0\n";
+  EXPECT_EQ(wingrock::cli::release_angle_deg(r), 5.0);
+  r.provenance.case_toml = "not [ toml";
+  EXPECT_NEAR(wingrock::cli::release_angle_deg(r), 4.938104, 1e-9);
+}

@@ -210,6 +210,7 @@ TEST(RunCommand, CrossCheckAgainstTheStoresFreeReleases) {
     }
   EXPECT_EQ(free_records, 4);
   EXPECT_TRUE(fit["holdout_nrmse"].is_number());
+  EXPECT_NE(file_text(dir.path() / "out" / "report.html").find("held out of the identification"), std::string::npos);
   // The terminal headline: the onset bracket, and no speed ratio (the generated releases carry no cost).
   EXPECT_NE(r.out.find("-> bracketed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("speed: no ratio"), std::string::npos) << r.out;
