@@ -216,6 +216,41 @@ TEST(RunCommand, CrossCheckAgainstTheStoresFreeReleases) {
   EXPECT_NE(r.out.find("speed: no ratio"), std::string::npos) << r.out;
 }
 
+// The main job on the committed coarse CFD campaign (the README's first command): the ROM fitted to the
+// static and forced CFD records against the campaign's coupled CFD free-to-roll releases, which were not
+// fitted. The acceptance: limit-cycle amplitude within 15 %, frequency within 10 % at every alpha
+// where the CFD rocks, and the onset bracketed. MEASURED (docs/verification/coarse-campaign.md): alpha 25
+// +5.1 % / +0.7 %, alpha 30 +5.1 % / +1.2 %; ROM Hopf 21.34 deg between the CFD's decaying 20 and growing 25.
+TEST(RunCommand, CoarseCfdCampaignMeetsTheCrossCheck) {
+  TempDir dir("run_coarse");
+  std::string text = file_text(kSource + "/examples/pipeline/delta80-coarse-euler.toml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("\"../../datasets/campaigns", "\"" + kSource + "/datasets/campaigns");
+  replace("\"../../datasets/reference", "\"" + kSource + "/datasets/reference");
+  replace("\"../../results/delta80-coarse-euler\"", "\"out\"");
+  replace("monte_carlo = 40", "monte_carlo = 0");  // the Monte-Carlo check is not what this test asserts
+  const std::string pipeline = dir.write("pipeline.toml", text);
+  const RunResult r = run({"run", pipeline, "--json", dir / "s.json", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = read_json(dir / "s.json");
+  const nlohmann::json& cmp = s["cfd_cross_check"];
+  int rocking = 0;
+  for (const auto& row : cmp["rows"]) {
+    if (!row.contains("amplitude_within")) continue;  // no CFD cycle at this alpha (15, 20 deg: decay)
+    ++rocking;
+    EXPECT_TRUE(row["amplitude_within"].get<bool>()) << row;
+    EXPECT_TRUE(row["frequency_within"].get<bool>()) << row;
+  }
+  EXPECT_EQ(rocking, 2);  // alpha 25 and 30
+  EXPECT_TRUE(cmp["onset"]["bracketed"].get<bool>()) << cmp["onset"];
+  for (const auto& sp : cmp["speed"]) EXPECT_GT(sp["ratio_per_simulated_second"].get<double>(), 1e5) << sp;
+  EXPECT_EQ(cmp["speed"].size(), 8u);
+}
+
 // Linearised sigma (central differences, g^T Sigma g) against a Monte-Carlo sample of the covariance.
 TEST(PipelineUncertainty, LinearisedSigmaMatchesMonteCarlo) {
   TempDir dir("run_mc");
