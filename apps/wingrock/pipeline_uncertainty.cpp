@@ -255,9 +255,8 @@ UncertaintyResult propagate_uncertainty(const std::string& text, const std::stri
   const bool with_amplitude = std::isfinite(r.amplitude_deg);
   Eigen::VectorXd gh = Eigen::VectorXd::Zero(n), ga = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) {
-    const double s = cov.parameters[static_cast<std::size_t>(i)].std;
     const FitParameter& p = cov.parameters[static_cast<std::size_t>(i)];
-    const double h = o.fd_relative_step * (std::isfinite(s) && s > 0 ? s : 1e-6 * (1.0 + std::abs(theta[i])));
+    const double h = o.fd_relative_step * (std::isfinite(p.std) && p.std > 0 ? p.std : 1e-6 * (1.0 + std::abs(theta[i])));
     // Central where both sides are inside the search box, one-sided at a bound.
     Eigen::VectorXd up = theta, down = theta;
     up[i] = std::min(theta[i] + h, p.upper);

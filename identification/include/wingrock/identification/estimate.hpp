@@ -12,9 +12,6 @@ namespace wingrock::identification {
 struct Estimate {
   double value = std::numeric_limits<double>::quiet_NaN();
   double std = std::numeric_limits<double>::quiet_NaN();
-
-  // |std / value|; infinite for value == 0 with std > 0.
-  double relative_std() const { return std::abs(std / value); }
 };
 
 // "0.01234 +- 0.00040" with `digits` significant digits of the value.
