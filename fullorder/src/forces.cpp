@@ -7,15 +7,15 @@
 
 #include "wall_loads.hpp"
 #include "wingrock/fullorder/viscous_flux.hpp"
+#include "vec3_ops.hpp"
 
 namespace wingrock::fullorder {
 
 namespace {
 
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using vec3::cross;
+using vec3::dot;
+
 void add(Vec3& to, const Vec3& v, double scale = 1.0) {
   for (int d = 0; d < 3; ++d) to[d] += scale * v[d];
 }

@@ -1,4 +1,5 @@
 #include "wingrock/fullorder/grid_motion.hpp"
+#include "vec3_ops.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,11 +9,10 @@ namespace wingrock::fullorder {
 
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using vec3::sub;
+using vec3::cross;
+using vec3::dot;
+
 
 Vec3 face_mean(std::span<const Index> fn, std::span<const Vec3> x) {
   const double count = static_cast<double>(fn.size());

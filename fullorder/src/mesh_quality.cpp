@@ -1,4 +1,5 @@
 #include "wingrock/fullorder/mesh_quality.hpp"
+#include "vec3_ops.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +10,10 @@ namespace wingrock::fullorder {
 
 namespace {
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+using vec3::sub;
+using vec3::dot;
+using vec3::norm;
+
 
 void update_max(QualityExtreme& e, double value, Index where, const Vec3& x) {
   if (e.where < 0 || value > e.value) e = {value, where, x};

@@ -1,21 +1,20 @@
 #pragma once
-// Internals of the overset assembly: small vector helpers, the closed wall surface used for explicit hole
+// Internals of the overset assembly: the closed wall surface used for explicit hole
 // cutting (point-in-solid by ray parity), and the linear least-squares interpolation weights.
 
 #include <array>
 #include <span>
 #include <vector>
 
+#include "vec3_ops.hpp"
 #include "wingrock/fullorder/mesh.hpp"
 
 namespace wingrock::fullorder::overset {
 
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+using vec3::add;
+using vec3::cross;
+using vec3::dot;
+using vec3::sub;
 
 // The wall faces of one component as triangles (fans of its faces), with a 2-D bin grid in the plane
 // normal to a fixed, slightly skewed ray direction (so rays seldom graze edges of axis-aligned grids).

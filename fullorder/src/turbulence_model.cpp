@@ -9,6 +9,7 @@
 #include "wingrock/fullorder/spalart_allmaras.hpp"
 #include "wingrock/fullorder/viscous_flux.hpp"
 #include "wingrock/fullorder/wall_distance.hpp"
+#include "vec3_ops.hpp"
 
 namespace wingrock::fullorder {
 
@@ -25,7 +26,8 @@ std::vector<std::string> turbulence_model_names() { return {"sa", "sa_neg"}; }
 
 namespace {
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using vec3::dot;
+
 
 // Spalart-Allmaras, standard ("sa") or negative ("sa_neg"); see turbulence_model.hpp for the
 // discretisation and spalart_allmaras.hpp for the formulas.

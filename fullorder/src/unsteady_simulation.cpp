@@ -8,10 +8,13 @@
 
 #include "wingrock/datasets/result_writer.hpp"
 #include "wingrock/fullorder/checkpoint.hpp"
+#include "vec3_ops.hpp"
 
 namespace wingrock::fullorder {
 
 namespace {
+
+using vec3::dot;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -19,7 +22,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 bool is_wall(BoundaryKind kind) { return kind == BoundaryKind::slip_wall || kind == BoundaryKind::no_slip_wall; }
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 Vec3 rotate_back(const RigidTransform& t, const Vec3& v) {  // R^T v
   const Eigen::Vector3d r = t.rotation.transpose() * Eigen::Vector3d(v[0], v[1], v[2]);

@@ -1,4 +1,5 @@
 #include "wingrock/fullorder/wall_distance.hpp"
+#include "vec3_ops.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +12,9 @@ namespace wingrock::fullorder {
 
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using vec3::sub;
+using vec3::dot;
+
 
 // nanoflann's dataset adaptor over the wall face centroids.
 struct Centroids {
