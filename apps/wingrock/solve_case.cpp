@@ -44,7 +44,8 @@ const std::map<std::string, std::set<std::string>>& generator_keys() {
       {"box", {"mesh.cells", "mesh.size_m", "mesh.origin_m", "mesh.cell_shape", "mesh.distortion", "mesh.seed"}},
       {"channel", {"mesh.cells", "mesh.size_m", "mesh.origin_m", "mesh.cell_shape", "mesh.bump_height_m", "mesh.distortion", "mesh.seed"}},
       {"tmr_flat_plate", {"mesh.level", "mesh.span_m"}},
-      {"delta_wing", {"mesh.level", "mesh.wing", "mesh.wall_spacing_m", "mesh.cells_scale"}},
+      {"delta_wing", {"mesh.level", "mesh.wing", "mesh.wall_spacing_m", "mesh.cells_scale", "mesh.outer_spacing_m",
+                      "mesh.extent_c"}},
       {"background", {"mesh.level", "mesh.lower_m", "mesh.upper_m", "mesh.box_lower_m", "mesh.box_upper_m",
                       "mesh.box_spacing_m", "mesh.stretching", "mesh.per_side_patches"}},
       {"cgns", {"mesh.file"}},
@@ -95,6 +96,14 @@ OptionTable make_table() {
                 "delta_wing: multiplies every lattice cell count of the level (campaign grids below coarse; 0.75 "
                 "gives ~0.4x the cells; wall spacing and clustering kept)",
                 in_range(0.4, 1.0)));
+  t.declare(optional_option_spec("mesh.outer_spacing_m", T::number, "m",
+                                 "delta_wing: largest cell in the outer blocks at the coarse level (halved per level); "
+                                 "the blocks get the cells it needs (default: none, the level's counts)",
+                                 greater_than(0)));
+  t.declare(optional_option_spec("mesh.extent_c", T::number_array, "",
+                                 "delta_wing: outer box [upstream, downstream, lateral, vertical] in root chords "
+                                 "(default: the preset's, [5, 8, 5, 5] for delta80)",
+                                 greater_than(0)));
   const fo::BackgroundMeshSpec bg;
   t.declare(option_spec("mesh.lower_m", T::vector3, vec(bg.lower), "m", "background: lower corner of the far-field box"));
   t.declare(option_spec("mesh.upper_m", T::vector3, vec(bg.upper), "m", "background: upper corner of the far-field box"));
@@ -300,6 +309,13 @@ fo::DeltaWingSpec delta_spec_of(const SolveCase& c) {
   spec.level = level_of(c);
   if (c.options.has("mesh.wall_spacing_m")) spec.wall_spacing = c.options.number("mesh.wall_spacing_m");
   spec.cells_scale = c.options.number("mesh.cells_scale");
+  if (c.options.has("mesh.outer_spacing_m")) spec.outer_spacing = c.options.number("mesh.outer_spacing_m");
+  if (c.options.has("mesh.extent_c")) {
+    const std::vector<double> e = c.options.numbers("mesh.extent_c");
+    if (e.size() != 4)
+      fail_key(c, "mesh.extent_c", "expected 4 numbers [upstream, downstream, lateral, vertical], got " + std::to_string(e.size()));
+    spec.extent = {e[0], e[1], e[2], e[3]};
+  }
   return spec;
 }
 

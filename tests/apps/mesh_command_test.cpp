@@ -1,7 +1,8 @@
 // wingrock mesh: a box case gives the exact cell count, volumes and orthogonality of a uniform Cartesian
 // grid, every patch with its condition, a CGNS file that reads back (with the resolved case inside) and an
 // OpenFOAM polyMesh with wall/symmetry types; an inverted cell in a CGNS mesh, a file that is not CGNS, a
-// missing file and a CGNS patch without a condition exit 2 with one line naming the file and the problem.
+// missing file and a CGNS patch without a condition exit 2 with one line naming the file and the problem;
+// a delta_wing [mesh] takes its outer box and outer-cell cap from the case.
 
 #include "wingrock/mesh_command.hpp"
 
@@ -14,6 +15,7 @@
 
 #include "cli_test_support.hpp"
 #include "wingrock/fullorder/cgns_io.hpp"
+#include "wingrock/fullorder/delta_wing_mesh.hpp"
 #include "wingrock/fullorder/openfoam_mesh.hpp"
 
 using namespace wingrock::cli::testing;
@@ -170,4 +172,51 @@ TEST(Mesh, CorruptMissingAndUncoveredCgnsMeshes) {
   r = run({"mesh", case2, "-q"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no boundary condition for mesh patch 'walls': add [boundary.walls]"), std::string::npos) << r.err;
+}
+
+// [mesh] delta_wing takes the near-body keys of [component.*]: the outer box in root chords and the cap on
+// the outer cells. The program's grid is the library's grid of the same spec (nodes to round-off), its
+// far-field box is the given extent, and a malformed extent exits 2 naming the key.
+TEST(Mesh, DeltaWingExtentAndOuterSpacingReachTheGrid) {
+  TempDir dir("mesh_delta_extent");
+  const std::string case_file = dir.write("case.toml", R"([mesh]
+generator = "delta_wing"
+wing = "delta80_sharp"
+cells_scale = 0.5
+extent_c = [0.5, 1.0, 0.6, 0.7]
+outer_spacing_m = 0.1
+
+[flow]
+mach = 0.2
+)");
+  const RunResult r = run({"mesh", case_file, "--out", dir / "wing.cgns", "--json", dir / "m.json", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  fo::DeltaWingSpec spec = fo::delta80_spec("sharp");
+  spec.cells_scale = 0.5;
+  spec.extent = {0.5, 1.0, 0.6, 0.7};
+  spec.outer_spacing = 0.1;
+  const fo::Mesh expected = fo::delta_wing_mesh(spec);
+  const fo::Mesh back = fo::read_cgns(dir / "wing.cgns");
+  ASSERT_EQ(back.num_cells(), expected.num_cells());
+  EXPECT_EQ(read_json(dir / "m.json")["cells"], expected.num_cells());
+  fo::DeltaWingSpec uncapped = spec;
+  uncapped.outer_spacing = 0.0;
+  EXPECT_GT(expected.num_cells(), fo::delta_wing_mesh(uncapped).num_cells());  // the cap added cells
+  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const auto& x : back.nodes())
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], x[d]);
+      hi[d] = std::max(hi[d], x[d]);
+    }
+  const double c = spec.root_chord;
+  EXPECT_NEAR(lo[0], -0.5 * c, 1e-12);
+  EXPECT_NEAR(hi[0], c + 1.0 * c, 1e-12);
+  EXPECT_NEAR(hi[1], 0.6 * c, 1e-12);
+  EXPECT_NEAR(hi[2], 0.7 * c, 1e-9);
+
+  const std::string bad = dir.write("bad.toml", "[mesh]\ngenerator = \"delta_wing\"\nextent_c = [1.0, 4.0, 1.0]\n[flow]\nmach = 0.2\n");
+  const RunResult e = run({"mesh", bad, "--out", dir / "bad.cgns", "-q"});
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("bad.toml:3: key 'mesh.extent_c': expected 4 numbers"), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(dir / "bad.cgns"));
 }
