@@ -7,7 +7,7 @@
 #       [--steps-per-cycle 100] [--cycles 2] [--steps N] [--procs 1] [--outer 3] [--relax 0.3,0.7] [--ddt backward]
 #       [--method inverseDistance] [--extent UP,DOWN,LAT,VERT] [--background "EXPORTER ARGS"]
 #       [--search-box "X0 Y0 Z0) (X1 Y1 Z1"] [--move-steps 10] [--startup 20] [--incompressible]
-#       [--wall-limit SECONDS]
+#       [--wall-limit SECONDS] [--init-from-incompressible STEPS] [--energy e|h]
 #       [--prepare-only]
 #
 # Case (agreed with the wingrock unsteady example examples/fullorder/delta80-forced-roll-openfoam-match,
@@ -18,10 +18,23 @@
 # f = 1 Hz * V / (25 m/s) = 2.722 Hz (seed 002's reduced frequency); --steps-per-cycle steps per cycle,
 # --cycles cycles (costs and the Fourier coefficients are those of the last one); --steps N stops after N
 # steps (a sanity run, or a cycle too long to run whole: the per-step cost is then what is reported).
-# Start-up: the impulsive start from the uniform stream at the full step diverges in the first step
-# (negative temperature at the sharp edges; Courant numbers up to ~600 in the thin cells of the wing-layer
-# sheet), so the first step is dt / --startup and the step grows by 1.2 per step to dt (~17 steps for 20);
+# Start-up: with --energy e the impulsive start from the uniform stream at the full step diverges in the
+# first step (negative temperature at the sharp edges; Courant numbers up to ~600 in the thin cells of the
+# wing-layer sheet), so the first step is dt / --startup and the step grows by 1.2 per step to dt (~17
+# steps for 20);
 # --startup 1 starts at dt. The costs are measured over the last --steps-per-cycle steps (at dt).
+# --energy e|h: the compressible solver's energy variable, sensible internal energy (e) or sensible
+# enthalpy (h, the default). With e, overRhoPimpleDyMFoam diverges on this case whenever the wing rolls at the
+# full step: in the first step (negative temperature; from the uniform stream and from an incompressible
+# solution alike), or, after a start-up ramp, ~50 steps later (19 of them at dt) at the apex. With h it runs
+# (a cycle from the incompressible solution; 10 steps from the uniform stream at dt, --startup 1; see
+# docs/verification/openfoam-overset.md, "The compressible run"): hence the default h.
+# --init-from-incompressible STEPS (compressible only): first run the incompressible solver
+# (overPimpleDyMFoam, or pimpleFoam for --mode whole) on a copy of the case (CASE/init) for STEPS steps,
+# the wing at rest (roll amplitude 0), from dt/20 growing by 1.2 per step to dt; then start the compressible
+# run from its last step (postprocess.py init-compressible: U; p = p_inf + rho_inf p_k; T isentropic from p;
+# the mass flux rho_inf phi and rhoUf = rho_inf Uf from the incompressible fluxes) at t = 0 with the motion
+# on. The compressible run then needs no ramp: add --startup 1.
 #
 # Modes:
 #   overset  the near-body grid (delta_wing_mesh.hpp, small outer extent, patch "overset") rolls inside a
@@ -32,7 +45,7 @@
 #   whole    the delta80 sharp grid with the preset's large extent rolls rigidly (dynamicMotionSolverFvMesh,
 #            the same motion function on a zone of all cells), rhoPimpleFoam.
 # Both: PIMPLE with --outer outer correctors (the ones before the last under-relaxed by --relax P,UE: p
-# by P, the U and e equations by UE), 2 pressure correctors, linearUpwind, --ddt (backward = BDF2).
+# by P, the U and energy equations by UE), 2 pressure correctors, linearUpwind, --ddt (backward = BDF2).
 #
 # Output in CASE (default build-openfoam/openfoam-roll-<mode>): cl.csv (time_s, phi_deg, Cl),
 # summary.json (cells, costs per step and per cycle, us per cell per step, overset cell counts, the
@@ -69,6 +82,8 @@ prepare_only=0
 startup=20
 incompressible=0
 wall_limit=0
+init_steps=0
+energy=h
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -91,10 +106,17 @@ while [ $# -gt 0 ]; do
     --startup) startup="$2"; shift 2 ;;
     --incompressible) incompressible=1; shift ;;
     --wall-limit) wall_limit="$2"; shift 2 ;;
+    --init-from-incompressible) init_steps="$2"; shift 2 ;;
+    --energy) energy="$2"; shift 2 ;;
     *) echo "openfoam-overset-roll: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
 case "$mode" in overset|whole) ;; *) echo "openfoam-overset-roll: --mode: expected overset or whole, got '$mode'" >&2; exit 2 ;; esac
+case "$energy" in
+  e) energy_name=sensibleInternalEnergy ;;
+  h) energy_name=sensibleEnthalpy ;;
+  *) echo "openfoam-overset-roll: --energy: expected e or h, got '$energy'" >&2; exit 2 ;;
+esac
 [ -n "$case_dir" ] || case_dir="$build/openfoam-roll-$mode"
 exporter="$build/bin/export_overset_roll_meshes"
 if [ ! -x "$exporter" ]; then
@@ -150,7 +172,7 @@ fill() {  # fill TEMPLATE > OUT with this run's values
       -e "s/@FORCES_RHO@/$forces_rho/g" -e "s/@RHO_INF@/$rho_inf/g" -e "s/@P_REF@/$p_ref/g" -e "s/@RELAX_P@/$relax_p/g" -e "s/@RELAX_UE@/$relax_ue/g" \
       -e "s/@SEARCH_BOX@/$search_box/g" -e "s/@SEARCH_DIVISIONS@/$search_divisions/g" \
       -e "s/@SOLVER@/$solver/g" -e "s/@DYNAMIC_FV_MESH@/$dynamic_mesh/g" -e "s/@MOVING_ZONE@/$moving_zone/g" \
-      -e "s/@ZONE@/${zone:-none}/g" "$1" > "$2"
+      -e "s/@MINMAX_FIELDS@/$minmax_fields/g" -e "s/@ENERGY@/$energy_name/g" -e "s/@ZONE@/${zone:-none}/g" "$1" > "$2"
 }
 
 if [ "$mode" = overset ]; then
@@ -167,11 +189,16 @@ else
   "$exporter" "$meshes" --level "$level" --extent "$extent" $background --single | tee "$case_dir/log.export"
 fi
 
+# the incompressible solver of this mode (the --incompressible run, or the --init-from-incompressible one)
+incompressible_solver=${solver/Rho/}; incompressible_solver=${incompressible_solver/rhoPimpleFoam/pimpleFoam}
 if [ "$incompressible" = 1 ]; then
-  solver=${solver/Rho/}; solver=${solver/rhoPimpleFoam/pimpleFoam}
-  forces_rho=rhoInf; p_ref=0
+  solver=$incompressible_solver
+  forces_rho=rhoInf; p_ref=0; minmax_fields="p U"
+  if [ "$init_steps" -gt 0 ]; then
+    echo "openfoam-overset-roll: --init-from-incompressible is for the compressible run only" >&2; exit 2
+  fi
 else
-  forces_rho=rho; p_ref=101325
+  forces_rho=rho; p_ref=101325; minmax_fields="p T U"
 fi
 rho_inf=$(python3 -c "print(101325 / (287.058 * 288.15))")
 
@@ -231,6 +258,39 @@ fi
 cells=$(sed -n 's/^ *cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -1)
 echo "openfoam-overset-roll: $cells cells; checkMesh: $(grep -E '^(Mesh OK|Failed)' log.checkMesh | head -1)"
 [ "$prepare_only" = 0 ] || exit 0
+
+# --init-from-incompressible: the incompressible solution on the same mesh, wing at rest, as the initial
+# fields of the compressible run.
+if [ "$init_steps" -gt 0 ]; then
+  init="$case_dir/init"
+  rm -rf "$init" && mkdir -p "$init"
+  cp -r constant system 0 "$init/"
+  rm -f "$init/0/T" "$init/constant/thermophysicalProperties"
+  saved=("$solver" "$forces_rho" "$p_ref" "$minmax_fields")
+  solver=$incompressible_solver; forces_rho=rhoInf; p_ref=0; minmax_fields="p U"
+  fill "$templates/system/controlDict" "$init/system/controlDict"
+  fill "$templates/0.orig/p.incompressible" "$init/0/p"
+  fill "$templates/constant/transportProperties" "$init/constant/transportProperties"
+  solver=${saved[0]}; forces_rho=${saved[1]}; p_ref=${saved[2]}; minmax_fields=${saved[3]}
+  init_dt0=$(python3 -c "print($dt / 20)")
+  # the time the ramp reaches after STEPS steps (OpenFOAM grows the step by 1.2 per step up to dt, the
+  # first step included)
+  t_init=$(python3 -c "
+t, d = 0.0, min(1.2 * $init_dt0, $dt)
+for k in range($init_steps):
+    t += d; last = d; d = min(1.2 * d, $dt)
+print(repr(t + 0.25 * last))")
+  sed -i -e "s/^endTime .*/endTime         $t_init;/" -e "s/^writeInterval .*/writeInterval   $init_steps;/" \
+         -e "s/^deltaT .*/deltaT          $init_dt0;/" -e "s/^adjustTimeStep .*/adjustTimeStep  yes;/" \
+         -e "s/^writeFormat .*/writeFormat     ascii;/" -e "s/^purgeWrite .*/purgeWrite      0;/" "$init/system/controlDict"
+  sed -i -e "s/^\( *amplitude *\).*/\1(0 0 0);/" "$init/constant/dynamicMeshDict"
+  echo "openfoam-overset-roll: initial fields from $incompressible_solver, $init_steps steps at rest (t = $t_init s), in $init"
+  (cd "$init" && nice -n 10 "$incompressible_solver" > log."$incompressible_solver" 2>&1) ||
+    { echo "openfoam-overset-roll: $incompressible_solver (--init-from-incompressible) failed, see $init/log.$incompressible_solver" >&2; exit 1; }
+  latest=$(cd "$init" && ls -d [0-9]* | grep -v '^0$' | sort -g | tail -1 || true)
+  [ -n "$latest" ] || { echo "openfoam-overset-roll: no time written in $init" >&2; exit 1; }
+  python3 "$templates/postprocess.py" init-compressible "$init/$latest" 0 --rho-inf "$rho_inf" | tee log.init-compressible
+fi
 
 # The cost of one mesh update (rigid motion + overset stencil update; the solver makes one per step) alone,
 # by moveDynamicMesh for --move-steps steps: it updates the mesh once per PIMPLE outer iteration and checks

@@ -4,6 +4,8 @@
   postprocess.py summary CASE --log LOG --cells N --period T --steps-per-cycle N --amplitude-deg A
                  --q Q --area S --span B [--overset-log LOG] [--move-log LOG] --csv OUT.csv --json OUT.json
   postprocess.py plot CSV [CSV ...] --labels A,B --out FIG.png [--cl-ref 0.5765] [--cl-range 0.4,0.7]
+  postprocess.py init-compressible SRC_TIME_DIR DST_0_DIR --rho-inf RHO [--p-inf 101325] [--t-inf 288.15]
+                 [--temperature isentropic|uniform] [--p-floor 0.5] [--u-max 3]
 
 summary reads the forces function object's moment file (postProcessing/forces/0/moment.dat, or the
 older forces.dat), the solver log (ExecutionTime / ClockTime after every step, the "Overset analysis"
@@ -11,7 +13,20 @@ cell counts) and, when given, the logs of moveDynamicMesh on the same case on a 
 per step (1 update - static = the cost of one update: rigid motion plus the overset stencil update). Rolling moment: body x is mesh -x, so L = -M_x(mesh) and
 Cl = L / (q S b) (fullorder/forces.hpp); CL = lift / (q S) is written too (the column after Cl). phi(t) = A sin(2 pi t / T) is the prescribed roll angle. Costs are
 those of the last simulated cycle (the first is the start-up transient); the step count of a cycle comes
-from the log, so a short run reports per-step costs over whatever steps it made.
+from the log, so a short run reports per-step costs over whatever steps it made; the cost of the steps at
+the full time step alone (after a start-up ramp) is reported too (*_at_full_dt), and the range of the
+fields the fieldMinMax function object logs (postProcessing/minMax: p, |U|, T) as field_ranges.
+
+init-compressible writes the initial fields of the compressible case (DST_0_DIR: the case's 0/ with the
+templates' p, U, T) from an incompressible solution on the same mesh (SRC_TIME_DIR: a time directory of the
+overPimpleDyMFoam run, written in ascii): U is copied, p = p_inf + rho_inf p_k (p_k the kinematic
+pressure), T = T_inf (p / p_inf)^((gamma - 1) / gamma) (isentropic, the default: uniform entropy and, in
+steady flow, uniform total enthalpy) or T_inf (--temperature uniform). p is bounded below by
+--p-floor p_inf and |U| above by --u-max |U_inf| (neither bound acted in the runs so far); the ranges and
+the number of bounded cells are printed. The incompressible face fields phi and Uf, when present, become
+the mass flux rho_inf phi and rhoUf = rho_inf Uf: without them the compressible solver starts from the flux
+of the interpolated cell velocities, whose imbalance in the thin cells the density and energy equations
+see before the first pressure correction.
 """
 import argparse
 import glob
@@ -89,6 +104,21 @@ def move_cost(path):
     return (steps[-1][1] - steps[0][1]) / (len(steps) - 1)
 
 
+def read_minmax(case):
+    """{field: [(time, min, max)]} from the fieldMinMax function object (postProcessing/minMax/*/)."""
+    rows = {}
+    for name in sorted(glob.glob(os.path.join(case, "postProcessing", "minMax", "*", "fieldMinMax.dat"))):
+        with open(name) as f:
+            for line in f:
+                if line.startswith("#") or not line.strip():
+                    continue
+                # time, field, min, (location), max, (location): tab-separated
+                parts = [x.strip() for x in line.split("\t") if x.strip()]
+                if len(parts) >= 5:
+                    rows.setdefault(parts[1], {})[float(parts[0])] = (float(parts[2]), float(parts[4]))
+    return {k: [(t,) + v[t] for t in sorted(v)] for k, v in rows.items()}
+
+
 def summary(a):
     steps, counts = read_log(a.log)
     if len(steps) < 2:
@@ -132,6 +162,17 @@ def summary(a):
         "total_wall_s": steps[-1][2],
         "total_cpu_s": steps[-1][1],
     }
+    # the steps at the full time step (after the start-up ramp): their cost alone
+    full = max(steps[i][0] - steps[i - 1][0] for i in range(1, n))
+    at_dt = [i for i in range(1, n) if steps[i][0] - steps[i - 1][0] > full * (1 - 1e-6)]
+    if at_dt:
+        k0 = at_dt[0]
+        m = n - k0
+        result["steps_at_full_dt"] = m
+        result["full_dt_s"] = full
+        result["cpu_s_per_step_at_full_dt"] = (steps[-1][1] - steps[k0 - 1][1]) / m
+        result["wall_s_per_step_at_full_dt"] = (steps[-1][2] - steps[k0 - 1][2]) / m
+        result["us_cpu_per_cell_per_step_at_full_dt"] = 1e6 * result["cpu_s_per_step_at_full_dt"] / a.cells
     if counts:
         result["overset"] = {
             "analyses": len(counts),
@@ -142,6 +183,11 @@ def summary(a):
             "max_interpolated": max(c.get("interpolated", 0) for c in counts),
             "min_interpolated": min(c.get("interpolated", 0) for c in counts),
         }
+    ranges = read_minmax(a.case)
+    if ranges:
+        result["field_ranges"] = {k: {"min": min(r[1] for r in v), "max": max(r[2] for r in v),
+                                      "last_time_s": v[-1][0], "last_min": v[-1][1], "last_max": v[-1][2]}
+                                  for k, v in ranges.items()}
     if a.move_logs:
         static, one, three = (move_cost(os.path.join(a.case, p)) for p in a.move_logs.split(","))
         if static is not None and one is not None:
@@ -210,6 +256,112 @@ def plot(a):
     fig.savefig(a.out, dpi=110)
 
 
+def read_internal_field(path):
+    """(kind, values) of an ascii OpenFOAM volField's internalField: kind 'scalar' or 'vector'; values a
+    list of floats or of 3-lists (a uniform field is returned as one value with kind 'uniform-...')."""
+    text = open(path).read()
+    i = text.index("internalField")
+    head = text[i:i + 200]
+    m = re.match(r"internalField\s+uniform\s+(\([^)]*\)|[^;\s]+)\s*;", head)
+    if m:
+        v = m.group(1)
+        return ("uniform-vector", [float(x) for x in v.strip("()").split()]) if v.startswith("(") else \
+               ("uniform-scalar", float(v))
+    m = re.match(r"internalField\s+nonuniform\s+List<(scalar|vector)>\s*(\d+)\s*\(", text[i:])
+    if not m:
+        raise SystemExit(f"postprocess: cannot read the internalField of {path} (ascii expected)")
+    kind, n = m.group(1), int(m.group(2))
+    start = i + m.end()
+    if kind == "scalar":
+        values = [float(x) for x in text[start:text.index(")", start)].split()]
+    else:
+        end = text.index("\n)", start)
+        values = [[float(x) for x in row.split()] for row in re.findall(r"\(([^()]*)\)", text[start:end])]
+    if len(values) != n:
+        raise SystemExit(f"postprocess: {path}: {len(values)} values, {n} expected")
+    return kind, values
+
+
+def write_internal_field(path, kind, values):
+    """Replaces the (uniform) internalField line of the field file at path by the nonuniform list."""
+    text = open(path).read()
+    m = re.search(r"internalField\s+uniform\s+[^;]*;", text)
+    if not m:
+        raise SystemExit(f"postprocess: no uniform internalField to replace in {path}")
+    if kind == "scalar":
+        body = "\n".join(f"{v:.10g}" for v in values)
+    else:
+        body = "\n".join(f"({v[0]:.10g} {v[1]:.10g} {v[2]:.10g})" for v in values)
+    new = f"internalField   nonuniform List<{kind}>\n{len(values)}\n(\n{body}\n)\n;"
+    open(path, "w").write(text[:m.start()] + new + text[m.end():])
+
+
+def scale_face_field(src, dst, factor, dimensions, name):
+    """Writes the ascii surface field src scaled by factor (every value of the internal field and of the
+    patches) to dst as field name with the given dimensions: the incompressible run's volumetric flux phi
+    (m^3/s) becomes the mass flux rho_inf phi, and its face velocity Uf becomes rhoUf."""
+    text = open(src).read()
+    text = re.sub(r"dimensions\s+\[[^]]*\];", f"dimensions      {dimensions};", text, count=1)
+    text = re.sub(r"(\n\s*object\s+)\w+;", rf"\g<1>{name};", text, count=1)
+    number = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+    out, pos = [], 0
+    # uniform values and nonuniform lists (scalar or vector) after 'internalField' or 'value'
+    pattern = re.compile(r"(?:internalField|value)\s+(?:uniform\s+(\([^)]*\)|[^;\s]+)|nonuniform\s+List<\w+>\s*(\d+)\s*\()")
+    for m in pattern.finditer(text):
+        if m.start() < pos:
+            continue
+        if m.group(1) is not None:
+            a, b = m.start(1), m.end(1)
+        else:
+            a = m.end()
+            depth, b = 1, a
+            while depth:
+                c = text[b]
+                depth += (c == "(") - (c == ")")
+                b += 1
+            b -= 1
+        out.append(text[pos:a])
+        out.append(number.sub(lambda v: f"{float(v.group(0)) * factor:.10g}", text[a:b]))
+        pos = b
+    out.append(text[pos:])
+    open(dst, "w").write("".join(out))
+
+
+def init_compressible(a):
+    pk_kind, pk = read_internal_field(os.path.join(a.src, "p"))
+    u_kind, u = read_internal_field(os.path.join(a.src, "U"))
+    if pk_kind != "scalar" or u_kind != "vector":
+        raise SystemExit(f"postprocess: {a.src}: nonuniform p and U expected")
+    _, u_ref = read_internal_field(os.path.join(a.dst, "U"))
+    v_inf = math.sqrt(sum(x * x for x in u_ref))
+    u_max = a.u_max * v_inf
+    n_u = 0
+    for row in u:
+        mag = math.sqrt(sum(x * x for x in row))
+        if mag > u_max:
+            n_u += 1
+            row[:] = [x * u_max / mag for x in row]
+    p_floor = a.p_floor * a.p_inf
+    p = [a.p_inf + a.rho_inf * v for v in pk]
+    n_p = sum(1 for v in p if v < p_floor)
+    p = [max(v, p_floor) for v in p]
+    k = (a.gamma - 1.0) / a.gamma
+    t = [a.t_inf * (v / a.p_inf) ** k for v in p] if a.temperature == "isentropic" else [a.t_inf] * len(p)
+    # the incompressible run's fluxes: without them the compressible solver starts from the flux of the
+    # interpolated cell velocities, whose imbalance in the thin cells of the wing-layer sheet (and at the
+    # walls) the density and energy equations see before the first pressure correction
+    for src, dst, dims in (("phi", "phi", "[1 0 -1 0 0 0 0]"), ("Uf", "rhoUf", "[1 -2 -1 0 0 0 0]")):
+        if os.path.exists(os.path.join(a.src, src)):
+            scale_face_field(os.path.join(a.src, src), os.path.join(a.dst, dst), a.rho_inf, dims, dst)
+    write_internal_field(os.path.join(a.dst, "U"), "vector", u)
+    write_internal_field(os.path.join(a.dst, "p"), "scalar", p)
+    write_internal_field(os.path.join(a.dst, "T"), "scalar", t)
+    mags = [math.sqrt(sum(x * x for x in row)) for row in u]
+    print(f"init-compressible: {len(p)} cells from {a.src}: p_k {min(pk):.6g}..{max(pk):.6g} m^2/s^2 -> "
+          f"p {min(p):.6g}..{max(p):.6g} Pa ({n_p} cells raised to {p_floor:.6g}); T {min(t):.6g}..{max(t):.6g} K "
+          f"({a.temperature}); |U| {min(mags):.6g}..{max(mags):.6g} m/s ({n_u} cells bounded to {u_max:.6g})")
+
+
 def main():
     p = argparse.ArgumentParser()
     sub = p.add_subparsers(dest="command", required=True)
@@ -233,8 +385,18 @@ def main():
     g.add_argument("--out", required=True)
     g.add_argument("--cl-ref", type=float, help="a reference CL drawn as a line (the steady value)")
     g.add_argument("--cl-range", help="LO,HI of the CL axis")
+    c = sub.add_parser("init-compressible")
+    c.add_argument("src", help="time directory of the incompressible run (ascii p, U)")
+    c.add_argument("dst", help="the compressible case's 0/ (p, U, T templates, overwritten)")
+    c.add_argument("--rho-inf", type=float, required=True)
+    c.add_argument("--p-inf", type=float, default=101325.0)
+    c.add_argument("--t-inf", type=float, default=288.15)
+    c.add_argument("--gamma", type=float, default=1.4)
+    c.add_argument("--temperature", choices=("isentropic", "uniform"), default="isentropic")
+    c.add_argument("--p-floor", type=float, default=0.5, help="lower bound of p as a fraction of p_inf")
+    c.add_argument("--u-max", type=float, default=3.0, help="upper bound of |U| as a multiple of |U_inf|")
     a = p.parse_args()
-    summary(a) if a.command == "summary" else plot(a)
+    {"summary": summary, "plot": plot, "init-compressible": init_compressible}[a.command](a)
 
 
 if __name__ == "__main__":
