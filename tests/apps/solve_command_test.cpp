@@ -364,14 +364,17 @@ max_iterations = 5
 }
 
 TEST(Solve, ShippedExamplesLoad) {
-  // Every examples/fullorder/*/case.toml passes the option checks (their meshes are built by `wingrock mesh`
-  // in the docs; the delta-wing grids take too long for ctest).
+  // Every examples/fullorder/*/*.toml passes the option checks (their meshes are built by `wingrock mesh`
+  // in the docs; the delta-wing grids take too long for ctest): 15 case.toml and the three case files of
+  // delta80-overset-vs-rigid.
   int count = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(WINGROCK_SOURCE_DIR) / "examples" / "fullorder")) {
-    const fs::path file = entry.path() / "case.toml";
-    if (!fs::exists(file)) continue;
-    ++count;
-    EXPECT_NO_THROW(load_solve_case(file)) << file;
+    if (!entry.is_directory()) continue;
+    for (const auto& file : fs::directory_iterator(entry.path())) {
+      if (file.path().extension() != ".toml") continue;
+      ++count;
+      EXPECT_NO_THROW(load_solve_case(file.path())) << file.path();
+    }
   }
-  EXPECT_EQ(count, 15);
+  EXPECT_EQ(count, 18);
 }
