@@ -307,17 +307,26 @@ fo::DeltaWingSpec delta_spec_of(const SolveCase& c) {
   const std::string& wing = c.options.string("mesh.wing");
   fo::DeltaWingSpec spec = wing == "delta65" ? fo::delta65_spec() : fo::delta80_spec(wing == "delta80_sharp" ? "sharp" : "rounded");
   spec.level = level_of(c);
-  if (c.options.has("mesh.wall_spacing_m")) spec.wall_spacing = c.options.number("mesh.wall_spacing_m");
-  spec.cells_scale = c.options.number("mesh.cells_scale");
-  if (c.options.has("mesh.outer_spacing_m")) spec.outer_spacing = c.options.number("mesh.outer_spacing_m");
-  if (c.options.has("mesh.extent_c")) {
-    const std::vector<double> e = c.options.numbers("mesh.extent_c");
-    if (e.size() != 4)
-      fail_key(c, "mesh.extent_c", "expected 4 numbers [upstream, downstream, lateral, vertical], got " + std::to_string(e.size()));
-    spec.extent = {e[0], e[1], e[2], e[3]};
-  }
+  apply_delta_wing_keys(c, "mesh.", spec);
   return spec;
 }
+
+}  // namespace
+
+void apply_delta_wing_keys(const SolveCase& c, const std::string& prefix, fo::DeltaWingSpec& spec) {
+  const ResolvedOptions& o = c.options;
+  if (o.has(prefix + "wall_spacing_m")) spec.wall_spacing = o.number(prefix + "wall_spacing_m");
+  if (o.has(prefix + "cells_scale")) spec.cells_scale = o.number(prefix + "cells_scale");
+  if (o.has(prefix + "outer_spacing_m")) spec.outer_spacing = o.number(prefix + "outer_spacing_m");
+  if (o.has(prefix + "extent_c")) {
+    const std::vector<double> e = o.numbers(prefix + "extent_c");
+    if (e.size() != 4)
+      fail_key(c, prefix + "extent_c", "expected 4 numbers [upstream, downstream, lateral, vertical], got " + std::to_string(e.size()));
+    spec.extent = {e[0], e[1], e[2], e[3]};
+  }
+}
+
+namespace {
 
 // Default condition of a generator's patch (empty: none).
 std::string default_kind(const SolveCase& c, const std::string& patch) {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "wingrock/fullorder/boundary_conditions.hpp"
+#include "wingrock/fullorder/delta_wing_mesh.hpp"
 #include "wingrock/fullorder/flow_residual.hpp"
 #include "wingrock/fullorder/forces.hpp"
 #include "wingrock/fullorder/gas.hpp"
@@ -100,6 +101,11 @@ std::pair<std::string, fullorder::Mesh> build_coarser_case_mesh(const SolveCase&
 void resolve_boundaries(SolveCase& c, const fullorder::Mesh& mesh);
 // The same for a list of patch names (the composite patches "<component>/<patch>" of an overset case).
 void resolve_boundaries(SolveCase& c, const std::vector<std::string>& patches);
+
+// The delta_wing lattice keys under `prefix` ("mesh." or "component.<name>."): wall_spacing_m, cells_scale,
+// outer_spacing_m, extent_c, each applied to `spec` when the case has it (spec keeps its value otherwise).
+// Throws UsageError naming the key for an extent_c that is not 4 numbers.
+void apply_delta_wing_keys(const SolveCase& c, const std::string& prefix, fullorder::DeltaWingSpec& spec);
 
 // Indices of the wall patches (slip_wall, no_slip_wall) of c.boundaries: where forces are integrated.
 std::vector<std::size_t> wall_patches(const SolveCase& c);

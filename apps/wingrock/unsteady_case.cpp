@@ -553,15 +553,8 @@ fo::Mesh build_component_mesh(const SolveCase& c, const ComponentCase& comp) {
         if (!spec.flaps.enabled) fail_key(c, base + "flaps", "the wing preset '" + wing + "' has no flaps (delta65 has)");
         spec.flaps.cut_out = true;
       }
-      if (o.has(base + "wall_spacing_m")) spec.wall_spacing = o.number(base + "wall_spacing_m");
-      if (o.has(base + "cells_scale")) spec.cells_scale = o.number(base + "cells_scale");
-      if (o.has(base + "outer_spacing_m")) spec.outer_spacing = o.number(base + "outer_spacing_m");
-      std::vector<double> e = {1.0, 4.0, 1.0, 1.0};
-      if (o.has(base + "extent_c")) {
-        e = o.numbers(base + "extent_c");
-        if (e.size() != 4) fail_key(c, base + "extent_c", "expected 4 numbers [upstream, downstream, lateral, vertical]");
-      }
-      spec.extent = {e[0], e[1], e[2], e[3]};
+      spec.extent = {1.0, 4.0, 1.0, 1.0};  // a near-body grid's default: seed 002's overset block
+      apply_delta_wing_keys(c, base, spec);
       if (const auto p = spec.validate(); !p.empty()) throw UsageError(o.where(base + "generator") + ": [component." + comp.name + "]: " + p);
       return fo::delta_wing_mesh(spec);
     }
